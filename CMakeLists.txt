@@ -1,0 +1,109 @@
+cmake_minimum_required(VERSION 3.24)
+project(fcv VERSION 0.1.0 DESCRIPTION "focus+context volume visualization and RBF benchmark harness" LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FCV_WITH_OPENCL "Build the OpenCL variants (PoCL on the CPU, any OpenCL 2+ platform)" ON)
+option(FCV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FCV_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+option(FCV_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FCV_BUILD_BENCH "Build the Google Benchmark suites" ON)
+
+add_compile_options(-Wall -Wextra)
+if(FCV_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(FCV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel CommonTransforms
+  IOCore IOLegacy IOXML IOImage IOParallel IOExodus
+  FiltersCore FiltersGeneral FiltersPoints ImagingCore
+  RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2 InteractionStyle)
+if(FCV_WITH_OPENCL)
+  find_package(OpenCLHeaders QUIET)
+  find_package(OpenCLHeadersCpp QUIET)
+  find_package(OpenCL REQUIRED)
+endif()
+find_path(VOLPACK_INCLUDE_DIR volpack.h)
+find_library(VOLPACK_LIBRARY volpack)
+if(VOLPACK_INCLUDE_DIR AND VOLPACK_LIBRARY)
+  add_library(volpack::volpack UNKNOWN IMPORTED)
+  set_target_properties(volpack::volpack PROPERTIES IMPORTED_LOCATION "${VOLPACK_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${VOLPACK_INCLUDE_DIR}" INTERFACE_LINK_LIBRARIES m)
+endif()
+
+# Where fcv finds its bundled data, suites and report scripts at run time (FCV_ROOT overrides).
+set(FCV_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
+
+# ---- core: shared types (volumes, images, cameras, transfer functions, gradients, DOI, scenes, metrics)
+file(GLOB FCV_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+add_library(fcv_core STATIC ${FCV_CORE_SOURCES})
+target_include_directories(fcv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(fcv_core PUBLIC FCV_VERSION="${PROJECT_VERSION}" FCV_SOURCE_ROOT="${FCV_SOURCE_ROOT}")
+target_link_libraries(fcv_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb
+  OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
+
+# ---- datasets: readers, procedural generators, the name registry
+file(GLOB FCV_DATASET_SOURCES CONFIGURE_DEPENDS datasets/src/*.cpp)
+add_library(fcv_datasets STATIC ${FCV_DATASET_SOURCES})
+target_link_libraries(fcv_datasets PUBLIC fcv_core PRIVATE ${VTK_LIBRARIES})
+
+# ---- techniques: one object library per folder in reference/ and accelerated/.
+# Object libraries keep each variant's static registration (core/registry.h) in the link.
+set(FCV_TECHNIQUE_LIBS "")
+foreach(kind reference accelerated)
+  file(GLOB technique_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*)
+  foreach(dir ${technique_dirs})
+    if(IS_DIRECTORY ${dir})
+      get_filename_component(technique ${dir} NAME)
+      file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+      if(sources)
+        set(lib fcv_${kind}_${technique})
+        add_library(${lib} OBJECT ${sources})
+        target_link_libraries(${lib} PUBLIC fcv_core fcv_datasets embree)
+        if(EXISTS ${dir}/CMakeLists.txt)
+          add_subdirectory(${dir})   # extra dependencies of that technique (VTK, OpenCL, VolPack)
+        endif()
+        list(APPEND FCV_TECHNIQUE_LIBS ${lib})
+        set_property(GLOBAL APPEND PROPERTY FCV_LIBS_OF_${technique} ${lib})
+      endif()
+    endif()
+  endforeach()
+endforeach()
+
+# ---- harness: cases, suites, runner, compare (bench/runner); report generator lives in reports/
+file(GLOB FCV_HARNESS_SOURCES CONFIGURE_DEPENDS bench/runner/*.cpp)
+if(FCV_HARNESS_SOURCES)
+  add_library(fcv_harness STATIC ${FCV_HARNESS_SOURCES})
+  target_link_libraries(fcv_harness PUBLIC fcv_core fcv_datasets)
+  set(FCV_HARNESS_LIB fcv_harness)
+endif()
+
+# ---- the fcv command
+file(GLOB FCV_APP_SOURCES CONFIGURE_DEPENDS apps/fcv/*.cpp)
+add_executable(fcv ${FCV_APP_SOURCES})
+target_link_libraries(fcv PRIVATE fcv_core fcv_datasets ${FCV_TECHNIQUE_LIBS} ${FCV_HARNESS_LIB} CLI11::CLI11 ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS fcv MODULES ${VTK_LIBRARIES})
+
+if(FCV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FCV_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

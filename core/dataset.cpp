@@ -1,0 +1,12 @@
+#include "core/dataset.h"
+
+namespace fcv {
+
+const char* Dataset::kind() const {
+  if (volume()) return "volume";
+  if (label_volume()) return "labels";
+  if (const Mesh* m = mesh()) return m->is_structured() ? "curvilinear" : "mesh";
+  return "table";
+}
+
+}  // namespace fcv
