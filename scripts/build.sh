@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Configures and builds one preset (default: release). Usage: scripts/build.sh [release|sanitize|no-opencl]
+# Configures and builds one preset (default: release), optionally only some targets.
+# Usage: scripts/build.sh [release|sanitize|no-opencl] [target ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset=${1:-release}
-jobs=$(nproc)
+shift || true
+targets=()
+for t in "$@"; do targets+=(--target "$t"); done
 cmake --preset "$preset" -G Ninja >/dev/null
-cmake --build --preset "$preset" -j "$jobs"
+cmake --build --preset "$preset" -j "$(nproc)" "${targets[@]}"
