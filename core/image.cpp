@@ -26,15 +26,24 @@ void write_image(const Image& image, const std::filesystem::path& path) {
     if (!out) throw InputError(path.string() + ": cannot create image writer: " + OIIO::geterror());
     const bool png = ext == ".png";
     OIIO::ImageSpec spec(image.width, image.height, 4, png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
-    if (png) spec.attribute("oiio:ColorSpace", "linear");  // stored as computed, no transfer curve
+    if (png) {
+      spec.attribute("oiio:ColorSpace", "linear");  // stored as computed, no transfer curve
+      // PNG stores straight (unassociated) alpha. We divide by alpha here in float and tell OIIO
+      // the data is already unassociated: OIIO's own conversion quantizes the premultiplied
+      // colour to 8 bits before dividing, which loses up to ~1.5 steps on semi-transparent pixels.
+      spec.attribute("oiio:UnassociatedAlpha", 1);
+    }
     if (!out->open(tmp.string(), spec)) throw InputError(path.string() + ": " + out->geterror());
-    std::vector<float> clamped;
+    std::vector<float> straight;
     const float* data = image.pixels.data();
-    if (png) {  // PNG: clamp to [0,1]; OIIO converts premultiplied RGBA to PNG's straight alpha
-      clamped.resize(image.pixels.size());
-      std::transform(image.pixels.begin(), image.pixels.end(), clamped.begin(),
-                     [](float v) { return std::clamp(v, 0.0f, 1.0f); });
-      data = clamped.data();
+    if (png) {  // PNG: straight alpha, clamped to [0,1]
+      straight.resize(image.pixels.size());
+      for (std::size_t p = 0; p < image.pixels.size(); p += 4) {
+        const float a = std::clamp(image.pixels[p + 3], 0.0f, 1.0f);
+        for (int c = 0; c < 3; ++c) straight[p + c] = a > 0 ? std::clamp(image.pixels[p + c] / a, 0.0f, 1.0f) : 0.0f;
+        straight[p + 3] = a;
+      }
+      data = straight.data();
     }
     if (!out->write_image(OIIO::TypeDesc::FLOAT, data) || !out->close())
       throw InputError(path.string() + ": " + out->geterror());
@@ -42,21 +51,30 @@ void write_image(const Image& image, const std::filesystem::path& path) {
 }
 
 Image read_image(const std::filesystem::path& path) {
-  auto in = OIIO::ImageInput::open(path.string());
+  // Files with straight alpha (PNG) are read unassociated and premultiplied here in float (see
+  // write_image); OIIO's own conversion works on the 8-bit values.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path.string(), &config);
   if (!in) fail_input(path.string(), "cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
+  const bool straight = spec.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0;
   Image image(spec.width, spec.height);
   std::vector<float> buf(std::size_t(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, buf.data()))
     fail_input(path.string(), in->geterror());
+  const int nc = spec.nchannels;
   for (std::size_t p = 0; p < std::size_t(spec.width) * spec.height; ++p) {
-    for (int c = 0; c < 4; ++c) {
-      float v;
-      if (spec.nchannels == 1) v = c < 3 ? buf[p] : 1.0f;
-      else if (c < spec.nchannels) v = buf[p * spec.nchannels + c];
-      else v = 1.0f;
-      image.pixels[p * 4 + c] = v;
+    const float* src = &buf[p * std::size_t(nc)];
+    float* dst = &image.pixels[p * 4];
+    if (nc <= 2) {  // grey, or grey + alpha
+      dst[0] = dst[1] = dst[2] = src[0];
+      dst[3] = nc == 2 ? src[1] : 1.0f;
+    } else {
+      for (int c = 0; c < 4; ++c) dst[c] = c < nc ? src[c] : 1.0f;
     }
+    if (straight && nc != 1 && nc != 3)
+      for (int c = 0; c < 3; ++c) dst[c] *= dst[3];
   }
   return image;
 }

@@ -116,7 +116,7 @@ void Mesh::validate(const std::string& where) const {
                             std::to_string(cell_types.size() + 1) + ")");
     for (std::size_t c = 0; c < cell_types.size(); ++c) {
       const auto b = cell_offsets[c], e = cell_offsets[c + 1];
-      if (e < b || e > std::int64_t(connectivity.size()))
+      if (b < 0 || e < b || e > std::int64_t(connectivity.size()))
         fail_input(where, "cell " + std::to_string(c) + " has invalid offsets");
       const int n = points_per_cell(cell_types[c]);
       if (n > 0 && e - b != n)

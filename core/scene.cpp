@@ -5,6 +5,7 @@
 namespace fcv {
 
 DatasetRef parse_dataset_ref(const JsonFields& parent, const std::string& key, const std::filesystem::path& base) {
+  if (!parent.has(key)) parent.fail(key, "missing required field");
   const auto& v = parent.json().at(key);
   DatasetRef ref;
   if (v.is_string()) {

@@ -1,15 +1,15 @@
-// fcv render SCENE.json [--variant V] [--out FILE.png|.exr] [--metrics FILE.json] [--threads N]
+// fcv render SCENE.json [--variant V] [--out FILE.png|.exr] [--metrics FILE.json] [--threads N] [--repeat N]
+// One scene, one variant, measured by the same code as `fcv run` (bench/runner/case_runner.h),
+// so that --metrics writes a record shaped exactly like a result-file record.
 #include "apps/fcv/command.h"
+#include "bench/runner/case_runner.h"
 #include "core/error.h"
 #include "core/files.h"
-#include "core/metrics.h"
-#include "core/registry.h"
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
-#include <cmath>
 #include <iostream>
+#include <limits>
 
 namespace fcv {
 namespace {
@@ -19,57 +19,46 @@ struct RenderOptions {
   std::string variant = "reference";
   std::string out;
   std::string metrics;
+  int repeat = 0;  // 0: time the one frame that is rendered anyway
   int threads = 0;
 };
 
-double render_timed(Variant& v, RenderOutput& out) {
-  const auto t0 = std::chrono::steady_clock::now();
-  out = v.render();
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+// The scene as a one-case suite: the variant alone, or with the reference when its error is wanted.
+Case single_case(const RenderOptions& o) {
+  Case c;
+  c.scene = Scene::load(o.scene);
+  c.name = std::filesystem::path(o.scene).stem().string();
+  c.budget = c.scene.budget;
+  const bool wants_error = !o.metrics.empty() && o.variant != "reference";
+  c.reference = wants_error ? "reference" : o.variant;
+  c.variants = {c.reference};
+  if (wants_error) c.variants.push_back(o.variant);
+  return c;
 }
 
 void run_render(const RenderOptions& o) {
-  const Scene scene = Scene::load(o.scene);
-  const VariantInfo& info = VariantRegistry::find(scene.technique, o.variant);
   if (!o.out.empty()) {  // fail on a bad extension before the (possibly long) render
     const auto ext = std::filesystem::path(o.out).extension();
     if (ext != ".png" && ext != ".exr") fail_input(o.out, "--out: expected a .png or .exr file");
   }
-  const RenderSettings settings{o.threads};
-  auto variant = info.create();
-  variant->prepare(scene, settings);
-  RenderOutput output;
-  const double ms = render_timed(*variant, output);
-  std::cerr << "fcv render: " << scene.technique << "/" << info.name << " " << output.image.width << "x"
-            << output.image.height << " in " << ms << " ms\n";
-  if (!o.out.empty()) write_image(output.image, o.out);
-  if (o.metrics.empty()) return;
+  const Case c = single_case(o);
+  VariantRegistry::find(c.scene.technique, o.variant);  // unknown variant: InputError listing the known ones
+  CaseRunSettings settings;
+  settings.threads = o.threads;
+  settings.repeat = o.repeat;
+  settings.max_seconds = std::numeric_limits<double>::infinity();
+  CaseResult result = run_case(c, settings);
 
-  nlohmann::json record = {
-      {"case", std::filesystem::path(o.scene).stem().string()},
-      {"technique", scene.technique},
-      {"variant", info.name},
-      {"peer", info.peer},
-      {"dataset", scene.dataset.display()},
-      {"params", scene.json},
-      {"time_ms", {{"median", ms}, {"min", ms}, {"max", ms}, {"runs", 1}}},
-      {"error", nullptr},
-      {"budget", scene.budget},
-      {"within_budget", true},
-      {"model_bytes", variant->model_bytes()},
-      {"counters", output.counters},
-  };
-  if (info.name != "reference") {
-    auto reference = VariantRegistry::find(scene.technique, "reference").create();
-    reference->prepare(scene, settings);
-    const RenderOutput ref = reference->render();
-    const ImageError e = compare_images(ref.image, output.image);
-    record["error"] = {{"rmse", e.rmse}, {"psnr_db", std::isfinite(e.psnr_db) ? e.psnr_db : 999.0},
-                       {"ssim", e.ssim}, {"max_abs", e.max_abs}};
-    if (scene.budget.contains("psnr_db_min"))
-      record["within_budget"] = e.psnr_db >= scene.budget["psnr_db_min"].get<double>();
+  const nlohmann::json& record = result.records.back();  // the variant's (the reference when it is the only one)
+  if (record["failed"].get<bool>()) throw std::runtime_error(record["message"].get<std::string>());
+  std::cerr << "fcv render: " << c.scene.technique << "/" << o.variant << " " << c.scene.width << "x" << c.scene.height
+            << " in " << record["time_ms"]["median"].get<double>() << " ms\n";
+  if (!o.out.empty()) {
+    auto it = result.images.find(o.variant);
+    if (it == result.images.end()) fail_input(o.out, "--out: variant '" + o.variant + "' renders no image");
+    write_image(it->second, o.out);
   }
-  write_text_atomically(o.metrics, record.dump(2) + "\n");
+  if (!o.metrics.empty()) write_text_atomically(o.metrics, record.dump(2) + "\n");
 }
 
 CommandRegistrar reg(40, [](CLI::App& app) {
@@ -79,6 +68,8 @@ CommandRegistrar reg(40, [](CLI::App& app) {
   c->add_option("--variant", o->variant, "variant name (fcv list variants); default reference");
   c->add_option("--out", o->out, "output image, .png or .exr");
   c->add_option("--metrics", o->metrics, "write one result record (time, error against the reference) as JSON");
+  c->add_option("--repeat", o->repeat, "timed frames after the first (default 0: the first frame's time)")
+      ->check(CLI::NonNegativeNumber);
   add_threads_option(c, o->threads);
   c->callback([o] { run_render(*o); });
 });

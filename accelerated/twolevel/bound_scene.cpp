@@ -1,0 +1,48 @@
+#include "accelerated/twolevel/bound_scene.h"
+
+#include "reference/twolevel/distance_field.h"
+
+namespace fcv::shearwarp {
+
+BoundScene bind_scene(TwoLevelScene scene, std::shared_ptr<const Volume> volume, LabelVolume labels,
+                      const std::string& file, int threads) {
+  BoundScene b;
+  b.scene = std::move(scene);
+  b.volume = std::move(volume);
+  b.labels = std::move(labels);
+  if (b.scene.needs_gradients()) b.gradients = compute_gradients(*b.volume, b.scene.gradient, threads);
+  b.summary = summarize(*b.volume, b.labels, b.gradients.g.empty() ? 0.0 : double(b.gradients.max_magnitude));
+  resolve_defaults(b.scene, b.summary, file);
+  if (b.gradients.g.empty() && b.scene.needs_gradients())  // objects made from the labels may need them
+    b.gradients = compute_gradients(*b.volume, b.scene.gradient, threads);
+  for (std::uint16_t target : b.scene.distance_targets())
+    b.distances[target] = distance_to_label(b.labels, target, threads);
+  b.object_of_label.assign(65536, -1);
+  for (std::size_t i = 0; i < b.scene.object_count; ++i) b.object_of_label[b.scene.styles[i].label] = int(i);
+  b.voxel_length = b.volume->grid.spacing.minCoeff();
+  return b;
+}
+
+int BoundScene::style_at(int object, int i, int j, int k) const {
+  const std::uint16_t label = scene.styles[std::size_t(object)].label;
+  const Eigen::Vector3d p(i, j, k);
+  for (const ClipPlane& plane : scene.clip_planes)
+    if (plane.applies_to(label) && plane.signed_distance(p) > 0) return plane.clipped_style[std::size_t(object)];
+  return object;
+}
+
+double BoundScene::gradient_magnitude(int i, int j, int k) const {
+  return gradients.g.empty() ? 0.0 : double(gradients.at(i, j, k).norm());
+}
+
+double BoundScene::modulation(const ObjectStyle& style, int i, int j, int k) const {
+  switch (style.modulation.source) {
+    case OpacityModulation::Source::None: return 1.0;
+    case OpacityModulation::Source::GradientMagnitude: return style.modulation.factor(gradient_magnitude(i, j, k));
+    case OpacityModulation::Source::Distance:
+      return style.modulation.factor(distances.at(style.modulation.to_label).at(i, j, k));
+  }
+  return 1.0;
+}
+
+}  // namespace fcv::shearwarp

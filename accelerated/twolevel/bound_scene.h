@@ -1,0 +1,41 @@
+// A two-level or contour scene bound to its data, as the shear-warp variants render it: the
+// parsed scene with its defaults resolved against the data (twolevel_scene.h), the gradients
+// and distance fields the modes need, and the per-voxel quantities the voxel lists are made
+// from. The same steps as the reference ray caster's constructor, so both read a scene alike.
+#pragma once
+#include "core/gradient.h"
+#include "core/volume.h"
+#include "reference/twolevel/twolevel_scene.h"
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fcv::shearwarp {
+
+struct BoundScene {
+  TwoLevelScene scene;
+  std::shared_ptr<const Volume> volume;
+  LabelVolume labels;
+  GradientField gradients;                      // empty when no mode needs gradients
+  std::map<std::uint16_t, Volume> distances;    // distance field per modulation target label
+  DataSummary summary;
+  std::vector<int> object_of_label;             // 65536 entries: object index or -1
+  double voxel_length = 1;                      // world length of one voxel (smallest spacing)
+
+  const Grid& grid() const { return volume->grid; }
+  // Style index drawn at voxel (i, j, k) of object `object` (-1: dropped by a clipping plane);
+  // the first plane that cuts the object and has the voxel on its clipped side decides.
+  int style_at(int object, int i, int j, int k) const;
+  // Per-voxel opacity modulation of a style (thesis §2.3.4) at voxel (i, j, k).
+  double modulation(const ObjectStyle& style, int i, int j, int k) const;
+  double gradient_magnitude(int i, int j, int k) const;
+};
+
+// `file` names the scene in warnings.
+BoundScene bind_scene(TwoLevelScene scene, std::shared_ptr<const Volume> volume, LabelVolume labels,
+                      const std::string& file, int threads);
+
+}  // namespace fcv::shearwarp

@@ -1,0 +1,144 @@
+// Shear-warp projection of the voxel lists (thesis §2.4 "Implementation"; Lacroute & Levoy,
+// "Fast volume rendering using a shear-warp factorization of the viewing transformation",
+// SIGGRAPH 1994): the view is factored into a shear of the volume slices onto the base plane
+// (perpendicular to the principal axis) and a 2D warp of the base plane into the image.
+//
+// No interpolation inside the volume: every voxel is projected onto its nearest base-plane
+// pixel. Two base-plane buffers implement two-level rendering (thesis §2.4): the local object
+// buffer holds the running representative of the front object crossing per pixel (its state
+// and the ID of the style it belongs to), the global buffer the combination of the
+// representatives in front of it. Per projected voxel: if its style equals the style in the
+// local buffer, the local representative is updated; else the local representative is
+// flushed into the global buffer (global mode) and the local buffer restarts with this voxel.
+// The run lengths stored with each voxel (voxel_lists.h) also restart it where a ray leaves
+// the object and re-enters it, as the reference's segments do. A final pass flushes every
+// pixel; the warp (bilinear, including the scale) gives the image.
+//
+// The representatives are made by the reference's per-mode math (representative.h); the
+// shading of voxels uses the 12-bit direction tables (gradient_code.h). Threads own bands of
+// base-plane scanlines, so every pixel sees the same voxels in the same order for any thread
+// count: images do not depend on it.
+#pragma once
+#include "accelerated/twolevel/gradient_code.h"
+#include "accelerated/twolevel/voxel_lists.h"
+#include "core/camera.h"
+#include "core/image.h"
+
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace fcv::shearwarp {
+
+// The shear-warp factorization of one view (Lacroute & Levoy §3: eqs. for the shear and the
+// warp of parallel projections; §4.3 / Lacroute's thesis §4 for perspective, where every slice
+// is also scaled about the eye's position).
+struct Factorization {
+  AxisFrame frame;                  // principal axis: largest |component| of the (central) viewing direction in index space
+  bool ascending = true;            // slices are visited front to back in ascending depth
+  int base_depth = 0;               // the slice the base plane lies in (the front slice)
+  bool perspective = false;
+  Eigen::Vector3d eye{0, 0, 0};     // perspective: the eye, index coordinates
+  Eigen::Vector3d view_index{0, 0, 0};  // parallel: the viewing direction in index coordinates
+  // Base-plane pixel of voxel (column, row) in slice k: round(scale_k * column + column_offset_k), same for rows.
+  struct Slice {
+    double scale = 1, column_offset = 0, row_offset = 0;
+    int column_shift = 0, row_shift = 0;  // parallel: the rounded offsets (scale 1)
+  };
+  std::vector<Slice> slices;
+  int width = 0, height = 0;        // base-plane size
+  double step_world = 1;            // world length of the central ray from one slice to the next
+  // Warp: base-plane position of image position (px, py). Parallel: the ray origin in index
+  // coordinates is affine in (px, py); perspective: the ray direction (scaled to unit length
+  // along the view) is.
+  Eigen::Vector3d warp_origin{0, 0, 0}, warp_dx{0, 0, 0}, warp_dy{0, 0, 0};
+  Eigen::Vector2d base_position(double px, double py) const;
+};
+
+// Throws InputError when a perspective eye lies within the volume's extent along the
+// principal axis (no shear-warp factorization exists there).
+Factorization factorize(const Camera& camera, const Grid& grid);
+
+// The nearest base-plane pixel of a continuous base-plane position.
+inline int round_to_pixel(double x) { return int(std::floor(x + 0.5)); }
+
+// The base-plane pixel column and row of voxel (column, row) of slice `slice` (parallel views
+// shift each slice by a whole pixel; perspective ones also scale it about the eye).
+inline int base_column(const Factorization::Slice& slice, bool perspective, int column) {
+  return perspective ? round_to_pixel(slice.scale * column + slice.column_offset) : column + slice.column_shift;
+}
+inline int base_row(const Factorization::Slice& slice, bool perspective, int row) {
+  return perspective ? round_to_pixel(slice.scale * row + slice.row_offset) : row + slice.row_shift;
+}
+
+// Depth in [0, 1] over the bounding sphere, front to back (MIP with depth cueing), of a voxel:
+// base[depth] + column * per_column + row * per_row, in the principal axis' frame.
+struct VoxelDepth {
+  std::vector<double> base;
+  double per_column = 0, per_row = 0;
+  double at(int depth, int column, int row) const { return base[std::size_t(depth)] + column * per_column + row * per_row; }
+};
+VoxelDepth voxel_depth(const Factorization& f, const Grid& grid, const Eigen::Vector3d& view_dir, double bounding_radius);
+
+// The warp of a base-plane image (RGBA at every `stride` floats, row by row) into the image.
+Image warp_base_plane(const Factorization& f, const Camera& camera, const float* rgba, std::size_t stride, int threads);
+
+struct ShearWarpOptions {
+  // Early ray termination (beyond the paper): a base-plane pixel whose opacity reaches this is
+  // not updated any more. Above 1: off (every stored voxel is projected, as in the thesis).
+  double termination_opacity = 2;
+  // Records, per base-plane pixel, the styles of the representatives in flush order (tests).
+  bool record_order = false;
+};
+
+class ShearWarpRenderer {
+ public:
+  // `scene` and `lists` must outlive the renderer.
+  ShearWarpRenderer(const BoundScene& scene, const VoxelLists& lists, ShearWarpOptions options = {});
+
+  // One frame: premultiplied RGBA over transparent black. Counters: voxels_stored,
+  // voxels_processed (voxels projected), base_plane_pixels.
+  Image render(const Camera& camera, int threads, std::map<std::string, double>* counters = nullptr);
+
+  // After render(): the factorization used and, with record_order, each base-plane pixel's
+  // representatives' styles in front-to-back order.
+  const Factorization& factorization() const { return factorization_; }
+  const std::vector<std::vector<int>>& order() const { return order_; }
+
+ private:
+  struct LocalPixel {
+    int style = -1;       // the style whose representative is being accumulated; -1 none
+    int last_depth = 0;   // the slice of the last voxel added
+    float state[6] = {0, 0, 0, 0, 0, 0};
+  };
+  struct GlobalPixel {
+    float rgba[4] = {0, 0, 0, 0};
+    float best = -1;      // global MIP: intensity of the representative kept
+  };
+  struct Band;
+  struct Frame;
+
+  void project_band(const Frame& frame, int row_begin, int row_end, std::size_t& processed);
+  template <class Kernel, bool Perspective>
+  std::size_t project_run(const Frame& frame, const RenderListEntry& entry, const StyleRun& run, int row_begin,
+                          int row_end);
+  void flush(const Frame& frame, std::size_t pixel);
+  void start(LocalPixel& local, int style, int kernel) const;
+  Image warp(const Camera& camera, int threads) const;
+
+  const BoundScene* scene_;
+  const VoxelLists* lists_;
+  ShearWarpOptions options_;
+  ShadingTable shading_;
+  std::vector<ViewWeightTable> view_weights_;  // per style (contour styles only)
+  std::vector<float> opacity_correction_;      // DVR: corrected opacity over [0, 1]
+  std::vector<int> kernel_of_style_;
+  Factorization factorization_;
+  std::vector<LocalPixel> local_;
+  std::vector<GlobalPixel> global_;
+  std::vector<unsigned char> opaque_;
+  std::vector<std::vector<int>> order_;
+};
+
+}  // namespace fcv::shearwarp

@@ -1,0 +1,242 @@
+#include "accelerated/twolevel/voxel_lists.h"
+
+#include "accelerated/twolevel/gradient_code.h"
+#include "core/parallel.h"
+#include "reference/twolevel/representative.h"
+
+#include <algorithm>
+#include <climits>
+
+namespace fcv::shearwarp {
+
+namespace {
+
+// Whether a style can draw the voxel (see the header: voxels no style draws are left out).
+bool style_draws(const BoundScene& b, const ObjectStyle& style, float value, int i, int j, int k) {
+  if (!style.visible) return false;
+  switch (style.mode) {
+    case LocalMode::Dvr: return (*style.tf)(value)[3] * b.modulation(style, i, j, k) > 0;
+    case LocalMode::Mip:
+    case LocalMode::Lmip: return true;
+    case LocalMode::Xray: return value != 0;
+    case LocalMode::Surface: return value >= *style.iso;
+    case LocalMode::Contour:
+      return contour_surfaceness(style.contour, b.gradient_magnitude(i, j, k)) * b.modulation(style, i, j, k) > 0;
+  }
+  return true;
+}
+
+// The styles a voxel of `object` may be drawn in: its own and its clipped parts'.
+std::vector<int> reachable_styles(const TwoLevelScene& s, int object) {
+  std::vector<int> out = {object};
+  for (const ClipPlane& plane : s.clip_planes)
+    if (plane.applies_to(s.styles[std::size_t(object)].label)) {
+      const int clipped = plane.clipped_style[std::size_t(object)];
+      if (clipped >= 0 && std::find(out.begin(), out.end(), clipped) == out.end()) out.push_back(clipped);
+    }
+  return out;
+}
+
+std::uint16_t saturating(std::size_t n) { return std::uint16_t(std::min<std::size_t>(n, 65535)); }
+
+}  // namespace
+
+VoxelLists::VoxelLists(const BoundScene& scene, int threads) : scene_(&scene) {
+  const Grid& g = scene.grid();
+  std::vector<std::uint16_t> normals(g.voxel_count(), kZeroGradient);
+  if (!scene.gradients.g.empty())
+    parallel_for(0, std::size_t(g.dims[2]), threads, [&](std::size_t k) {
+      for (int j = 0; j < g.dims[1]; ++j)
+        for (int i = 0; i < g.dims[0]; ++i) {
+          const std::size_t v = g.index(i, j, int(k));
+          normals[v] = encode_direction(scene.gradients.g[v]);
+        }
+    });
+  parallel_for(0, 3, threads, [&](std::size_t axis) { build_axis(int(axis), normals); });
+  apply_clipping(threads);
+}
+
+std::size_t VoxelLists::bytes() const {
+  std::size_t n = 0;
+  for (const RenderList& l : lists_) n += l.voxels.size() * sizeof(ListVoxel) + l.entries.size() * sizeof(RenderListEntry);
+  return n;
+}
+
+void VoxelLists::build_axis(int axis, const std::vector<std::uint16_t>& normals) {
+  const BoundScene& b = *scene_;
+  const TwoLevelScene& s = b.scene;
+  const Grid& g = b.grid();
+  RenderList& list = lists_[std::size_t(axis)];
+  list.frame = AxisFrame::of(axis);
+  const AxisFrame f = list.frame;
+  const int depths = g.dims[std::size_t(f.axis)], rows = g.dims[std::size_t(f.row)], columns = g.dims[std::size_t(f.column)];
+  list.depth_count = depths;
+
+  std::vector<std::vector<int>> styles_of(s.object_count);
+  for (std::size_t o = 0; o < s.object_count; ++o) styles_of[o] = reachable_styles(s, int(o));
+  std::vector<std::pair<int, ListVoxel>> slice;  // the stored voxels of one slice with their object
+  for (int d = 0; d < depths; ++d) {
+    slice.clear();
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < columns; ++c) {
+        const auto p = f.index(c, r, d);
+        const std::size_t v = g.index(p[0], p[1], p[2]);
+        const int object = b.object_of_label[b.labels.labels[v]];
+        if (object < 0) continue;
+        const float value = b.volume->values[v];
+        bool drawn = false;
+        for (int style : styles_of[std::size_t(object)])
+          drawn = drawn || style_draws(b, s.styles[std::size_t(style)], value, p[0], p[1], p[2]);
+        if (!drawn) continue;
+        ListVoxel lv;
+        lv.column = std::uint16_t(c);
+        lv.row = std::uint16_t(r);
+        lv.normal = normals[v];
+        lv.value = value;
+        slice.push_back({object, lv});
+      }
+    // One entry per object present, each by row, then column (the scan order).
+    std::stable_sort(slice.begin(), slice.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (std::size_t n = 0; n < slice.size(); ++n) {
+      if (n == 0 || slice[n].first != slice[n - 1].first) {
+        RenderListEntry e;
+        e.object = slice[n].first;
+        e.depth = d;
+        e.begin = std::uint32_t(list.voxels.size());
+        list.entries.push_back(std::move(e));
+      }
+      list.voxels.push_back(slice[n].second);
+      RenderListEntry& e = list.entries.back();
+      e.end = e.end_mark = std::uint32_t(list.voxels.size());  // runs: apply_clipping
+    }
+  }
+}
+
+void VoxelLists::partition_entry(RenderList& list, RenderListEntry& e) {
+  const BoundScene& b = *scene_;
+  const AxisFrame f = list.frame;
+  // The key orders the entry: the object's own style first, then clipped parts by style,
+  // removed voxels last (behind the end mark); by row, then column, inside each group.
+  auto key = [&](const ListVoxel& v) {
+    const auto p = f.index(v.column, v.row, e.depth);
+    const int style = b.scene.clip_planes.empty() ? e.object : b.style_at(e.object, p[0], p[1], p[2]);
+    return style == e.object ? -1 : style < 0 ? INT_MAX : style;
+  };
+  auto first = list.voxels.begin() + e.begin, last = list.voxels.begin() + e.end;
+  std::vector<std::pair<int, ListVoxel>> keyed;
+  keyed.reserve(e.end - e.begin);
+  for (auto it = first; it != last; ++it) keyed.push_back({key(*it), *it});
+  std::sort(keyed.begin(), keyed.end(), [](const auto& x, const auto& y) {
+    if (x.first != y.first) return x.first < y.first;
+    return x.second.row != y.second.row ? x.second.row < y.second.row : x.second.column < y.second.column;
+  });
+  e.runs.clear();
+  e.end_mark = e.end;
+  for (std::size_t n = 0; n < keyed.size(); ++n) {
+    const std::uint32_t at = e.begin + std::uint32_t(n);
+    list.voxels[at] = keyed[n].second;
+    const int k = keyed[n].first;
+    if (k == INT_MAX) {
+      if (e.end_mark == e.end) e.end_mark = at;
+      continue;
+    }
+    const int style = k < 0 ? e.object : k;
+    if (e.runs.empty() || e.runs.back().style != style) e.runs.push_back({style, at, at});
+    e.runs.back().end = at + 1;
+  }
+}
+
+void VoxelLists::classify_entry(RenderList& list, const RenderListEntry& e) {
+  const BoundScene& b = *scene_;
+  const AxisFrame f = list.frame;
+  for (const StyleRun& run : e.runs) {
+    const ObjectStyle& style = b.scene.styles[std::size_t(run.style)];
+    for (std::uint32_t n = run.begin; n < run.end; ++n) {
+      ListVoxel& v = list.voxels[n];
+      const auto p = f.index(v.column, v.row, e.depth);
+      v.sample = {0, 0, 0, 0};
+      if (!style.visible) continue;
+      const double m = b.modulation(style, p[0], p[1], p[2]);
+      switch (style.mode) {
+        case LocalMode::Dvr: {
+          const Eigen::Vector4f c = (*style.tf)(v.value);
+          v.sample = {c[0], c[1], c[2], float(double(c[3]) * m)};
+          break;
+        }
+        case LocalMode::Mip:
+        case LocalMode::Lmip:
+        case LocalMode::Surface: v.sample[0] = float(m); break;
+        case LocalMode::Xray: break;
+        case LocalMode::Contour: {
+          const double g = contour_surfaceness(style.contour, b.gradient_magnitude(p[0], p[1], p[2]));
+          const double level = level_line_weight(style.contour.level_lines, Eigen::Vector3d(p[0], p[1], p[2]));
+          v.sample = {float(g), float(m), float(level * g * m), 0.0f};
+          break;
+        }
+      }
+    }
+  }
+}
+
+void VoxelLists::apply_clipping(int threads) {
+  for (RenderList& list : lists_)
+    parallel_for(0, list.entries.size(), threads, [&](std::size_t n) {
+      partition_entry(list, list.entries[n]);
+      classify_entry(list, list.entries[n]);
+    });
+  update_runs(threads);
+}
+
+// The style drawn at every voxel (-1: no object, or removed by a clipping plane), and from it
+// the runs of equal style along each axis, in both directions, for every stored voxel.
+void VoxelLists::update_runs(int threads) {
+  const BoundScene& b = *scene_;
+  const Grid& g = b.grid();
+  std::vector<std::int16_t> style(g.voxel_count(), -1);
+  parallel_for(0, std::size_t(g.dims[2]), threads, [&](std::size_t k) {
+    for (int j = 0; j < g.dims[1]; ++j)
+      for (int i = 0; i < g.dims[0]; ++i) {
+        const std::size_t v = g.index(i, j, int(k));
+        const int object = b.object_of_label[b.labels.labels[v]];
+        if (object >= 0) style[v] = std::int16_t(b.style_at(object, i, j, int(k)));
+      }
+  });
+  parallel_for(0, 3, threads, [&](std::size_t axis) {
+    RenderList& list = lists_[axis];
+    const AxisFrame f = list.frame;
+    const int depths = g.dims[std::size_t(f.axis)], rows = g.dims[std::size_t(f.row)], columns = g.dims[std::size_t(f.column)];
+    std::array<int, 3> unit{0, 0, 0};
+    unit[std::size_t(f.axis)] = 1;
+    const std::size_t stride = g.index(unit[0], unit[1], unit[2]);
+    std::vector<std::uint16_t> before(g.voxel_count(), 0), after(g.voxel_count(), 0);
+    for (int d = 1; d < depths; ++d)
+      for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < columns; ++c) {
+          const auto p = f.index(c, r, d);
+          const std::size_t v = g.index(p[0], p[1], p[2]);
+          if (style[v] >= 0 && style[v] == style[v - stride]) before[v] = saturating(std::size_t(before[v - stride]) + 1);
+        }
+    for (int d = depths - 2; d >= 0; --d)
+      for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < columns; ++c) {
+          const auto p = f.index(c, r, d);
+          const std::size_t v = g.index(p[0], p[1], p[2]);
+          if (style[v] >= 0 && style[v] == style[v + stride]) after[v] = saturating(std::size_t(after[v + stride]) + 1);
+        }
+    for (const RenderListEntry& e : list.entries)
+      for (std::uint32_t n = e.begin; n < e.end; ++n) {
+        ListVoxel& lv = list.voxels[n];
+        const auto p = f.index(lv.column, lv.row, e.depth);
+        const std::size_t v = g.index(p[0], p[1], p[2]);
+        lv.run_before = before[v];
+        lv.run_after = after[v];
+      }
+  });
+}
+
+void VoxelLists::classify(int threads) {
+  for (RenderList& list : lists_)
+    parallel_for(0, list.entries.size(), threads, [&](std::size_t n) { classify_entry(list, list.entries[n]); });
+}
+
+}  // namespace fcv::shearwarp

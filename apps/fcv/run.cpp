@@ -1,0 +1,62 @@
+// fcv run SUITE [--out RESULTS.json] [--repeat N] [--threads N] [--images DIR]
+#include "apps/fcv/command.h"
+#include "bench/runner/runner.h"
+#include "bench/runner/suite.h"
+#include "core/error.h"
+#include "core/files.h"
+
+#include <iostream>
+
+namespace fcv {
+namespace {
+
+struct RunCommandOptions {
+  std::string suite;
+  std::string out;
+  int repeat = -1;  // -1: the suite's
+  int threads = 0;
+  std::string images;
+};
+
+void require_folder_of(const std::filesystem::path& file, const std::string& option) {
+  const auto dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(dir)) fail_input(file.string(), option + ": output folder '" + dir.string() + "' does not exist");
+}
+
+void run_command(const RunCommandOptions& o) {
+  const Suite suite = load_suite(find_suite_file(o.suite));
+  const std::filesystem::path out = std::filesystem::path(o.out.empty() ? suite.name + "-results.json" : o.out);
+  require_folder_of(out, "--out");
+  RunOptions options;
+  options.threads = o.threads;
+  if (o.repeat >= 0) options.repeat = o.repeat;
+  options.progress = &std::cerr;
+  if (!o.images.empty()) {
+    options.images_dir = o.images;
+    std::filesystem::create_directories(options.images_dir);
+  }
+  std::cerr << "fcv run: suite '" << suite.name << "' (" << suite.file.string() << "): " << suite.cases.size() << " cases\n";
+  const nlohmann::json results = run_suite(suite, options);
+  write_text_atomically(out, results.dump(2) + "\n");
+  std::cerr << "fcv run: wrote " << results["records"].size() << " records to " << out.string() << "\n";
+  const auto failures = budget_failures(results);
+  if (failures.empty()) return;
+  for (const auto& f : failures) std::cerr << "fcv run: over budget or failed: " << f << "\n";
+  std::cerr << "fcv run: " << failures.size() << " of " << results["records"].size() << " records failed their check\n";
+  command_exit_code() = 1;
+}
+
+CommandRegistrar reg(60, [](CLI::App& app) {
+  auto o = std::make_shared<RunCommandOptions>();
+  auto* c = app.add_subcommand("run", "run every case x variant of a suite: time, error against the reference, budget");
+  c->add_option("suite", o->suite, "suite name (fcv list suites) or suite file")->required();
+  c->add_option("--out", o->out, "result file (JSON); default <suite>-results.json");
+  c->add_option("--repeat", o->repeat, "timed frames per variant after the warm-up (default: the suite's)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--images", o->images, "also write each case's images to DIR/<case>/<variant>.png");
+  add_threads_option(c, o->threads);
+  c->callback([o] { run_command(*o); });
+});
+
+}  // namespace
+}  // namespace fcv

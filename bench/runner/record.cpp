@@ -1,0 +1,69 @@
+#include "bench/runner/record.h"
+
+#include "bench/runner/dataset_summary.h"
+#include "bench/runner/error_metrics.h"
+#include "core/files.h"
+
+namespace fcv {
+
+CaseContext case_context(const Case& c) {
+  CaseContext k;
+  k.name = c.name;
+  k.technique = c.scene.technique;
+  k.dataset = c.scene.dataset.display();
+  if (c.scene.dataset.is_path()) {
+    // Relative to the project root when inside it, so result files do not name a checkout.
+    std::error_code ec;
+    const auto rel = std::filesystem::relative(c.scene.dataset.path, fcv_root(), ec);
+    if (!ec && !rel.empty() && *rel.begin() != "..") k.dataset = rel.string();
+  }
+  k.dataset_size = dataset_summary(c.scene.dataset);
+  k.params = c.scene.json;
+  k.budget = c.budget;
+  k.sweep = c.sweep;
+  return k;
+}
+
+namespace {
+
+nlohmann::json base_record(const CaseContext& c, const std::string& variant, bool peer) {
+  nlohmann::json r = {
+      {"case", c.name},         {"technique", c.technique}, {"variant", variant},
+      {"peer", peer},           {"dataset", c.dataset},     {"dataset_size", c.dataset_size},
+      {"params", c.params},
+  };
+  if (c.sweep) r["sweep"] = {{"group", c.sweep->group}, {"field", c.sweep->field}, {"value", c.sweep->value}};
+  return r;
+}
+
+}  // namespace
+
+nlohmann::json measured_record(const CaseContext& c, const Measurement& m) {
+  nlohmann::json r = base_record(c, m.variant, m.peer);
+  const auto violations = budget_violations(m.error, c.budget);
+  r["time_ms"] = to_json(m.time);
+  r["warmup_ms"] = m.warmup_ms;
+  r["error"] = m.error;
+  r["budget"] = c.budget;
+  r["within_budget"] = violations.empty();
+  if (!violations.empty()) r["budget_violations"] = violations;
+  r["model_bytes"] = m.model_bytes;
+  r["counters"] = m.counters;
+  r["failed"] = false;
+  return r;
+}
+
+nlohmann::json failed_record(const CaseContext& c, const std::string& variant, bool peer, const std::string& message) {
+  nlohmann::json r = base_record(c, variant, peer);
+  r["time_ms"] = nullptr;
+  r["error"] = nullptr;
+  r["budget"] = c.budget;
+  r["within_budget"] = false;
+  r["model_bytes"] = nullptr;
+  r["counters"] = nlohmann::json::object();
+  r["failed"] = true;
+  r["message"] = message;
+  return r;
+}
+
+}  // namespace fcv

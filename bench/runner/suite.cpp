@@ -1,0 +1,189 @@
+#include "bench/runner/suite.h"
+
+#include "bench/runner/error_metrics.h"
+#include "core/error.h"
+#include "core/files.h"
+#include "core/registry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace fcv {
+
+std::filesystem::path find_suite_file(const std::string& name_or_path) {
+  namespace fs = std::filesystem;
+  const fs::path as_path(name_or_path);
+  if (fs::is_regular_file(as_path)) return as_path;
+  const fs::path named = fcv_root() / "bench" / "suites" / (name_or_path + ".json");
+  if (as_path.extension() != ".json" && fs::is_regular_file(named)) return named;
+  fail_input(name_or_path, "no such suite: expected a name in " + (fcv_root() / "bench" / "suites").string() +
+                               " (fcv list suites) or a suite file");
+}
+
+void set_json_path(nlohmann::json& doc, const std::string& path, const nlohmann::json& value) {
+  nlohmann::json* node = &doc;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty()) throw InputError("field path '" + path + "': empty component");
+    if (!node->is_object()) *node = nlohmann::json::object();
+    if (dot == std::string::npos) {
+      (*node)[key] = value;
+      return;
+    }
+    node = &(*node)[key];
+    start = dot + 1;
+  }
+}
+
+void apply_override(nlohmann::json& scene, const nlohmann::json& override_fields) {
+  for (auto it = override_fields.begin(); it != override_fields.end(); ++it) {
+    if (it.key().find('.') != std::string::npos) {
+      set_json_path(scene, it.key(), it.value());
+    } else {
+      nlohmann::json patch = nlohmann::json::object();
+      patch[it.key()] = it.value();
+      scene.merge_patch(patch);
+    }
+  }
+}
+
+std::vector<double> sweep_values(const JsonFields& sweep) {
+  std::vector<double> values;
+  if (sweep.has("values")) {
+    const auto& v = sweep.json().at("values");
+    if (!v.is_array() || v.empty()) sweep.fail("values", "expected a non-empty array of numbers");
+    for (const auto& x : v) {
+      if (!x.is_number()) sweep.fail("values", "expected numbers, got " + x.dump());
+      values.push_back(x.get<double>());
+    }
+    return values;
+  }
+  const double from = sweep.number("from"), to = sweep.number("to"), step = sweep.number("step");
+  if (step == 0 || (to - from) * step < 0) sweep.fail("step", "expected a step that goes from 'from' towards 'to'");
+  const double count = std::floor((to - from) / step + 1e-9) + 1;
+  if (count > 100000) sweep.fail("step", "expected at most 100000 values");
+  for (long i = 0; i < long(count); ++i) values.push_back(from + double(i) * step);
+  return values;
+}
+
+std::string sweep_case_name(const std::string& group, double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", value);
+  return group + "@" + buf;
+}
+
+bool is_budget_key(const std::string& key) {
+  for (const char* suffix : {"_min", "_max"}) {
+    const std::string s(suffix);
+    if (key.size() > s.size() && key.compare(key.size() - s.size(), s.size(), s) == 0) {
+      const std::string metric = key.substr(0, key.size() - s.size());
+      const auto& known = error_metric_names();
+      if (std::find(known.begin(), known.end(), metric) != known.end()) return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+
+void check_budget(const JsonFields& parent, const nlohmann::json& budget) {
+  for (auto it = budget.begin(); it != budget.end(); ++it) {
+    if (!is_budget_key(it.key()))
+      parent.child("budget").fail(it.key(), "expected <metric>_min or <metric>_max with a metric of: " + error_metric_list());
+    if (!it.value().is_number()) parent.child("budget").fail(it.key(), "expected a number");
+  }
+}
+
+// The scene document of a case and the file that anchors its relative paths.
+std::pair<nlohmann::json, std::filesystem::path> case_scene_source(const JsonFields& c, const std::filesystem::path& suite_file) {
+  const auto& v = c.json().at("scene");
+  if (v.is_object()) return {v, suite_file};
+  if (!v.is_string()) c.fail("scene", "expected a scene file path (relative to the suite) or a scene object");
+  std::filesystem::path p = v.get<std::string>();
+  if (p.is_relative()) p = (suite_file.has_parent_path() ? suite_file.parent_path() : ".") / p;
+  return {read_json_file(p), p};
+}
+
+std::vector<std::string> case_variants(const JsonFields& c, const std::string& technique, const std::string& reference) {
+  std::vector<std::string> names{reference};
+  auto add = [&](const std::string& n) {
+    if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+  };
+  const nlohmann::json v = c.has("variants") ? c.json().at("variants") : nlohmann::json("all");
+  if (v.is_string() && v.get<std::string>() == "all") {
+    for (const auto* info : VariantRegistry::of(technique)) add(info->name);
+  } else if (v.is_array()) {
+    for (const auto& n : v) {
+      if (!n.is_string()) c.fail("variants", "expected variant names, got " + n.dump());
+      add(n.get<std::string>());
+    }
+  } else {
+    c.fail("variants", "expected \"all\" or an array of variant names");
+  }
+  return names;
+}
+
+Case make_case(const std::string& name, const nlohmann::json& scene_json, const std::filesystem::path& scene_file,
+               const JsonFields& c, const std::string& reference, const std::vector<std::string>& variants) {
+  Case k;
+  k.name = name;
+  k.scene = Scene::parse(scene_json, scene_file);
+  k.reference = reference;
+  k.variants = variants;
+  k.budget = c.has("budget") ? c.json().at("budget") : k.scene.budget;
+  check_budget(c, k.budget);
+  k.scene.budget = k.budget;
+  k.scene.json["budget"] = k.budget;
+  return k;
+}
+
+}  // namespace
+
+Suite parse_suite(const nlohmann::json& j, const std::filesystem::path& file) {
+  const JsonFields f(j, file.string());
+  if (!j.is_object()) throw InputError(file.string() + ": expected a suite object with \"cases\"");
+  f.warn_unknown({"name", "description", "repeat", "max_seconds_per_case", "cases"});
+  Suite s;
+  s.file = file;
+  s.name = f.string("name", file.stem().string());
+  s.description = f.string("description", "");
+  s.repeat = int(f.integer("repeat", 5, 0, 100000));
+  s.max_seconds_per_case = f.number("max_seconds_per_case", 10.0, 0.0);
+  const auto cases = f.array("cases");
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const JsonFields& c = cases[i];
+    c.warn_unknown({"name", "scene", "override", "variants", "reference", "budget", "sweep", "description"});
+    const std::string name = c.string("name");
+    auto [scene_json, scene_file] = case_scene_source(c, file);
+    if (c.has("override")) apply_override(scene_json, c.child("override").json());
+    const std::string technique = JsonFields(scene_json, scene_file.string()).string("technique");
+    const std::string reference = c.string("reference", "reference");
+    const auto variants = case_variants(c, technique, reference);
+    if (!c.has("sweep")) {
+      s.cases.push_back(make_case(name, scene_json, scene_file, c, reference, variants));
+      continue;
+    }
+    const JsonFields sweep = c.child("sweep");
+    sweep.warn_unknown({"field", "from", "to", "step", "values"});
+    const std::string field = sweep.string("field");
+    for (double value : sweep_values(sweep)) {
+      nlohmann::json point = scene_json;
+      const bool integral = value == std::floor(value) && std::abs(value) < 1e15;
+      set_json_path(point, field, integral ? nlohmann::json(long(value)) : nlohmann::json(value));
+      Case k = make_case(sweep_case_name(name, value), point, scene_file, c, reference, variants);
+      k.sweep = SweepPoint{name, field, value};
+      s.cases.push_back(std::move(k));
+    }
+  }
+  for (std::size_t a = 0; a < s.cases.size(); ++a)
+    for (std::size_t b = a + 1; b < s.cases.size(); ++b)
+      if (s.cases[a].name == s.cases[b].name) fail_input(file.string(), "cases: two cases named '" + s.cases[a].name + "'");
+  return s;
+}
+
+Suite load_suite(const std::filesystem::path& file) { return parse_suite(read_json_file(file), file); }
+
+}  // namespace fcv

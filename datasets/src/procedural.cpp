@@ -1,0 +1,214 @@
+// Procedural data sets with known answers (datasets/procedural.h): the registry entries and
+// the voxelization of the analytic definitions in datasets/phantoms.h. Every voxel holds the
+// exact function value at its centre (point sampling); phantom-spheres and phantom-labels
+// optionally supersample (aa=N: N^3 samples per voxel, mean density / majority label).
+#include "datasets/procedural.h"
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "datasets/phantoms.h"
+
+#include <algorithm>
+#include <map>
+
+namespace fcv {
+
+namespace {
+
+struct Generator {
+  const char* name;
+  const char* kind;
+  const char* description;
+};
+
+// Order = order in `fcv list datasets`.
+const Generator kGenerators[] = {
+    {"phantom-spheres", "volume",
+     "ellipsoid phantom, constant density per object (exact chords, surface distances, normals); "
+     "size=N, preset=three|nested|thin, aa=N supersampling"},
+    {"phantom-labels", "labels",
+     "labels of phantom-spheres (same parameters; label = object, 0 = background; aa=N: majority label)"},
+    {"gaussian-blob", "volume", "amplitude*exp(-|x-c|^2/(2 sigma^2)); size, sigma, amplitude, cx, cy, cz (world units)"},
+    {"ramp", "volume", "linear ramp a*x+b*y+c*z+d in the centred world frame (exact gradient); size, a, b, c, d"},
+    {"marschner-lobb", "volume", "Marschner-Lobb test signal (1994) on [-1,1]^3; size, fm, alpha"},
+    {"basins", "volume",
+     "basins of attraction of a 3D Newton map (thesis 2.4.2): 1 - iterations/limit, 1 at the attractors; "
+     "size, range, damping, iterations, tolerance, ball"},
+    {"basins-labels", "labels",
+     "labels of basins: 1..5 basin of attractor i, 6..10 a small ball around attractor i, 0 no convergence"},
+};
+
+const Generator* find_generator(const std::string& name) {
+  for (const auto& g : kGenerators)
+    if (name == g.name) return &g;
+  return nullptr;
+}
+
+// Calls f(i, j, k, index) for every voxel, slices in parallel (results do not depend on threads).
+template <class F>
+void for_each_voxel(const Grid& g, F f) {
+  parallel_for(0, std::size_t(g.dims[2]), 0, [&](std::size_t k) {
+    for (int j = 0; j < g.dims[1]; ++j)
+      for (int i = 0; i < g.dims[0]; ++i) f(i, j, int(k), g.index(i, j, int(k)));
+  });
+}
+
+Eigen::Vector3d centre_of(const Grid& g, int i, int j, int k) { return g.index_to_centred(Eigen::Vector3d(i, j, k)); }
+
+// Sub-sample offsets (voxel units) of an n^3 supersampling pattern: cell centres of the voxel's cube.
+std::vector<double> sub_offsets(int n) {
+  std::vector<double> o(static_cast<std::size_t>(n));
+  for (int s = 0; s < n; ++s) o[std::size_t(s)] = (s + 0.5) / n - 0.5;
+  return o;
+}
+
+Volume phantom_volume(const Phantom& ph, const std::string& name) {
+  Volume v;
+  v.name = name;
+  v.grid = ph.grid;
+  v.values.resize(v.grid.voxel_count());
+  const auto off = sub_offsets(ph.supersampling);
+  const double samples = double(off.size() * off.size() * off.size());
+  for_each_voxel(v.grid, [&](int i, int j, int k, std::size_t idx) {
+    if (ph.supersampling == 1) {
+      v.values[idx] = float(ph.density_at(centre_of(v.grid, i, j, k)));
+      return;
+    }
+    double sum = 0;
+    for (double dz : off)
+      for (double dy : off)
+        for (double dx : off) sum += ph.density_at(v.grid.index_to_centred(Eigen::Vector3d(i + dx, j + dy, k + dz)));
+    v.values[idx] = float(sum / samples);
+  });
+  v.update_range();
+  return v;
+}
+
+LabelVolume phantom_labels(const Phantom& ph, const std::string& name) {
+  LabelVolume l;
+  l.name = name;
+  l.grid = ph.grid;
+  l.source_type = ValueType::UInt16;
+  l.labels.resize(l.grid.voxel_count());
+  const auto off = sub_offsets(ph.supersampling);
+  for_each_voxel(l.grid, [&](int i, int j, int k, std::size_t idx) {
+    if (ph.supersampling == 1) {
+      l.labels[idx] = ph.label_at(centre_of(l.grid, i, j, k));
+      return;
+    }
+    std::map<std::uint16_t, int> votes;  // majority label; ties go to the smaller label
+    for (double dz : off)
+      for (double dy : off)
+        for (double dx : off) ++votes[ph.label_at(l.grid.index_to_centred(Eigen::Vector3d(i + dx, j + dy, k + dz)))];
+    auto best = votes.begin();
+    for (auto it = votes.begin(); it != votes.end(); ++it)
+      if (it->second > best->second) best = it;
+    l.labels[idx] = best->first;
+  });
+  return l;
+}
+
+template <class Field>
+Volume sample_field(const Grid& grid, const std::string& name, const Field& f) {
+  Volume v;
+  v.name = name;
+  v.grid = grid;
+  v.values.resize(grid.voxel_count());
+  for_each_voxel(grid, [&](int i, int j, int k, std::size_t idx) { v.values[idx] = float(f(centre_of(grid, i, j, k))); });
+  v.update_range();
+  return v;
+}
+
+// "k=v,k=v" -> params (a name passed with its parameters); duplicates are errors.
+void parse_inline(const std::string& text, ProceduralParams& params, const std::string& prefix) {
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      fail_input(prefix, "expected key=value, got '" + item + "'");
+    const std::string key = item.substr(0, eq);
+    if (!params.emplace(key, item.substr(eq + 1)).second) fail_input(prefix, key + ": given twice");
+    pos = comma + 1;
+  }
+}
+
+}  // namespace
+
+std::vector<DatasetEntry> procedural_entries() {
+  std::vector<DatasetEntry> out;
+  for (const auto& g : kGenerators) {
+    DatasetEntry e;
+    e.name = g.name;
+    e.kind = g.kind;
+    e.format = "procedural";
+    e.description = g.description;
+    // The defaults, as the canonical parameter string of a parameterless generation.
+    const std::string n = g.name;
+    if (n == "phantom-spheres" || n == "phantom-labels") e.parameters = phantom_from_params({}, n).parameters;
+    else if (n == "gaussian-blob") e.parameters = gaussian_blob_from_params({}).parameters;
+    else if (n == "ramp") e.parameters = ramp_from_params({}).parameters;
+    else if (n == "marschner-lobb") e.parameters = marschner_lobb_from_params({}).parameters;
+    else e.parameters = basins_from_params({}, n).parameters;
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+bool is_procedural(const std::string& name) { return find_generator(name.substr(0, name.find(':'))) != nullptr; }
+
+Dataset make_procedural(const std::string& name_in, const ProceduralParams& params_in, const std::string& where) {
+  const std::size_t colon = name_in.find(':');
+  const std::string name = name_in.substr(0, colon);
+  const std::string prefix = procedural_error_prefix(where, name);
+  if (!find_generator(name)) {
+    std::string known;
+    for (const auto& g : kGenerators) known += (known.empty() ? "" : ", ") + std::string(g.name);
+    fail_input(where.empty() ? name : where, "unknown procedural data set '" + name + "' (known: " + known + ")");
+  }
+  ProceduralParams params = params_in;
+  if (colon != std::string::npos) parse_inline(name_in.substr(colon + 1), params, prefix);
+
+  Dataset ds;
+  ds.format = "procedural";
+  auto finish = [&](const std::string& parameters) {
+    ds.source = parameters;
+    ds.name = name + ":" + parameters;
+  };
+  if (name == "phantom-spheres" || name == "phantom-labels") {
+    const Phantom ph = phantom_from_params(params, name, where);
+    finish(ph.parameters);
+    if (name == "phantom-spheres") ds.data = phantom_volume(ph, ds.name);
+    else ds.data = phantom_labels(ph, ds.name);
+  } else if (name == "gaussian-blob") {
+    const GaussianBlob b = gaussian_blob_from_params(params, where);
+    finish(b.parameters);
+    ds.data = sample_field(b.grid, ds.name, [&](const Eigen::Vector3d& p) { return b.value(p); });
+  } else if (name == "ramp") {
+    const Ramp r = ramp_from_params(params, where);
+    finish(r.parameters);
+    ds.data = sample_field(r.grid, ds.name, [&](const Eigen::Vector3d& p) { return r.value(p); });
+  } else if (name == "marschner-lobb") {
+    const MarschnerLobb ml = marschner_lobb_from_params(params, where);
+    finish(ml.parameters);
+    ds.data = sample_field(ml.grid, ds.name, [&](const Eigen::Vector3d& p) { return ml.value(p); });
+  } else {  // basins, basins-labels
+    const Basins b = basins_from_params(params, name, where);
+    finish(b.parameters);
+    if (name == "basins") {
+      ds.data = sample_field(b.grid, ds.name, [&](const Eigen::Vector3d& p) { return b.value_at(p); });
+    } else {
+      LabelVolume l;
+      l.name = ds.name;
+      l.grid = b.grid;
+      l.source_type = ValueType::UInt8;
+      l.labels.resize(l.grid.voxel_count());
+      for_each_voxel(l.grid, [&](int i, int j, int k, std::size_t idx) { l.labels[idx] = b.label_at(centre_of(l.grid, i, j, k)); });
+      ds.data = std::move(l);
+    }
+  }
+  return ds;
+}
+
+}  // namespace fcv

@@ -1,0 +1,103 @@
+// The rbf renderers: compositing order, and the octree variants against the reference.
+#include "core/registry.h"
+#include "core/scene.h"
+#include "reference/rbf/rbf_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace fcv::rbf {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A red blob (w = +1) at x = +3 and a blue one (w = −1) at x = −3, in the box [−6, 6]^3.
+// The table is opaque near both ends of the range and transparent in between.
+Scene two_blob_scene(double azimuth, const std::string& mode = "slices") {
+  Model m;
+  m.add({3, 0, 0}, 1.2, 1.0);
+  m.add({-3, 0, 0}, 1.2, -1.0);
+  m.input.bounds = {Eigen::Vector3d::Constant(-6), Eigen::Vector3d::Constant(6)};
+  m.input.range = {-1, 1};
+  const fs::path dir = fs::path(FCV_TEST_TMP) / "rbf_render";
+  fs::create_directories(dir);
+  write_model(dir / "two_blobs.json", m);
+  nlohmann::json j = {{"technique", "rbf"},
+                      {"dataset", "gaussian-blob"},
+                      {"model", {{"path", "two_blobs.json"}}},
+                      {"mode", mode},
+                      {"slices", 48},
+                      {"camera", {{"azimuth", azimuth}, {"elevation", 0}}},
+                      {"image", {48, 40}},
+                      {"isovalue", 0.5},
+                      {"table", {{"points", {{0.0, 0, 0, 1, 1}, {0.3, 0, 0, 1, 1}, {0.35, 0, 0, 0, 0},
+                                             {0.65, 0, 0, 0, 0}, {0.7, 1, 0, 0, 1}, {1.0, 1, 0, 0, 1}}}}},
+                      {"octree", {{"epsilon", 1e-4}, {"max_rbfs_per_cell", 1}}}};
+  return Scene::parse(j, dir / "two_blobs.scene.json");
+}
+
+RenderOutput render(const Scene& scene, const std::string& variant) {
+  auto v = VariantRegistry::find("rbf", variant).create();
+  v->prepare(scene, RenderSettings{2});
+  return v->render();
+}
+
+TEST(RbfRender, FrontBlobCoversTheBackOneAndTheOrderFlipsWithTheView) {
+  for (const std::string variant : {"reference", "octree-cpu"}) {
+    // Azimuth 0 looks down −x: the red blob at x = +3 is in front. Azimuth 180: the blue one.
+    const Image from_plus_x = render(two_blob_scene(0), variant).image;
+    const Image from_minus_x = render(two_blob_scene(180), variant).image;
+    const Eigen::Vector4f a = from_plus_x.rgba(24, 20), b = from_minus_x.rgba(24, 20);
+    EXPECT_GT(a[0], 0.9f) << variant;
+    EXPECT_LT(a[2], 0.1f) << variant;
+    EXPECT_GT(b[2], 0.9f) << variant;
+    EXPECT_LT(b[0], 0.1f) << variant;
+  }
+}
+
+TEST(RbfRender, OctreeFieldMatchesTheReferenceInEveryMode) {
+  for (const std::string mode : {"slices", "plane", "iso"}) {
+    const Scene scene = two_blob_scene(30, mode);
+    const RenderOutput ref = render(scene, "reference");
+    const RenderOutput oct = render(scene, "octree-cpu");
+    ASSERT_EQ(ref.field.size(), oct.field.size()) << mode;
+    ASSERT_GT(ref.field.size(), 0u);
+    double max_diff = 0;
+    for (std::size_t i = 0; i < ref.field.size(); ++i) max_diff = std::max(max_diff, std::abs(ref.field[i] - oct.field[i]));
+    // ε = 1e-4 of the range 2, two RBFs; plus float rounding.
+    EXPECT_LT(max_diff, 2 * 2e-4 + 1e-5) << mode;
+    EXPECT_GT(oct.counters.at("cells"), 1) << mode;
+    EXPECT_LT(oct.counters.at("gaussians_evaluated"), ref.counters.at("gaussians_evaluated")) << mode;
+  }
+}
+
+TEST(RbfRender, IsosurfaceIsLitFromTheGradient) {
+  const RenderOutput out = render(two_blob_scene(0, "iso"), "reference");
+  const Eigen::Vector4f centre = out.image.rgba(24, 20), edge = out.image.rgba(24 + 4, 20);
+  EXPECT_EQ(centre[3], 1.0f);
+  EXPECT_GT(centre[0], edge[0]);  // the normal faces the viewer at the centre of the red blob's isosurface
+  EXPECT_EQ(out.image.rgba(0, 0)[3], 0.0f);
+}
+
+#if FCV_RBF_OPENCL
+TEST(RbfRender, OpenClAgreesWithTheCpuOctree) {
+  for (const std::string variant : {"octree-opencl", "octree-opencl-half"}) {
+    for (const std::string mode : {"slices", "plane", "iso"}) {
+      const Scene scene = two_blob_scene(30, mode);
+      auto v = VariantRegistry::find("rbf", variant).create();
+      v->prepare(scene, RenderSettings{2});
+      const RenderOutput cl = v->render();
+      if (cl.counters.count("opencl_fallback")) GTEST_SKIP() << "no OpenCL platform";
+      const RenderOutput cpu = render(scene, "octree-cpu");
+      ASSERT_EQ(cl.field.size(), cpu.field.size());
+      const double tolerance = variant == "octree-opencl" ? 1e-5 : 2e-2;  // float rounding; half: 11-bit mantissa
+      for (std::size_t i = 0; i < cl.field.size(); ++i) ASSERT_NEAR(cl.field[i], cpu.field[i], tolerance) << variant << " " << mode << " " << i;
+    }
+  }
+}
+#endif
+
+}  // namespace
+}  // namespace fcv::rbf

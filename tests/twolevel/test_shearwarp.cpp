@@ -1,0 +1,263 @@
+// The shear-warp variant against the reference ray caster (issue "Two-level and contour
+// rendering, accelerated"): every local and global mode on random scenes and views away
+// from 45 degrees, the per-pixel object order, clipping by the end mark, thread counts.
+//
+// Stated PSNR bounds (dB, against the reference, 96x96 images of ~48^3 random fields, views
+// within 25 degrees of a principal axis). Shear-warp projects every voxel onto its nearest
+// base-plane pixel without interpolation inside the volume, and shades with 12-bit gradient
+// directions, so modes that pick one sample (MIP, LMIP, surface, contours) lose more than
+// the integrating ones (DVR, x-ray); the measured values are 2-5 dB above these bounds.
+#include "tests/twolevel/test_shearwarp_util.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <map>
+
+namespace fcv {
+namespace {
+
+using nlohmann::json;
+using test::ShearWarpPair;
+
+constexpr int kImage = 96;
+const std::map<std::string, double> kPsnrBound = {{"dvr", 35}, {"mip", 27}, {"surface", 29},
+                                                  {"xray", 45}, {"contour", 25}, {"lmip", 27}};
+
+Image reference_image(const ShearWarpPair& p, const Camera& camera) { return p.reference->render(camera, 0); }
+
+bool identical(const Image& a, const Image& b) {
+  return a.width == b.width && a.height == b.height &&
+         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
+}
+
+// One local mode for all objects in turn, on random fields and labels, with random views.
+TEST(ShearWarpModes, EveryLocalModeAgainstTheReference) {
+  std::mt19937 rng(7);
+  for (int scene = 0; scene < 2; ++scene) {
+    auto volume = test::random_field({48, 44, 40}, rng);
+    const LabelVolume labels = test::random_labels(volume->grid, rng, 3);
+    for (const auto& [mode, bound] : kPsnrBound) {
+      json objects = json::array();
+      for (int l = 1; l <= 3; ++l) objects.push_back({{"label", l}, {"mode", mode}});
+      const json fields = {{"objects", objects}, {"global", mode == "mip" ? "mip" : "dvr"}};
+      ShearWarpPair p(fields, volume, labels);
+      for (int view = 0; view < 2; ++view) {
+        const Camera camera(test::random_view(rng), volume->grid.bounding_radius(), kImage, kImage);
+        EXPECT_GT(test::psnr(reference_image(p, camera), p.shear_warp(camera)), bound)
+            << mode << ", azimuth " << camera.spec().azimuth_deg << ", elevation " << camera.spec().elevation_deg;
+      }
+    }
+  }
+}
+
+// Random objects in random local modes, both global modes, parallel and perspective views.
+TEST(ShearWarpModes, MixedObjectsBothGlobalModesAndProjections) {
+  std::mt19937 rng(11);
+  const std::vector<std::string> modes = {"dvr", "mip", "surface", "xray", "contour", "lmip"};
+  std::uniform_int_distribution<int> pick(0, int(modes.size()) - 1);
+  std::uniform_real_distribution<double> opacity(0.4, 1.0);
+  for (int scene = 0; scene < 6; ++scene) {
+    auto volume = test::random_field({44, 48, 40}, rng);
+    const LabelVolume labels = test::random_labels(volume->grid, rng, 3);
+    json objects = json::array();
+    double bound = 100;
+    for (int l = 1; l <= 3; ++l) {
+      const std::string mode = modes[std::size_t(pick(rng))];
+      objects.push_back({{"label", l}, {"mode", mode}, {"opacity", opacity(rng)}});
+      bound = std::min(bound, kPsnrBound.at(mode));
+    }
+    const bool global_mip = scene % 3 == 2;
+    const Projection projection = scene % 2 ? Projection::Perspective : Projection::Orthographic;
+    ShearWarpPair p({{"objects", objects}, {"global", global_mip ? "mip" : "dvr"}}, volume, labels);
+    const Camera camera(test::random_view(rng, 25, projection), volume->grid.bounding_radius(), kImage, kImage);
+    const double perspective_allowance = projection == Projection::Perspective ? 2 : 0;
+    EXPECT_GT(test::psnr(reference_image(p, camera), p.shear_warp(camera)), bound - perspective_allowance)
+        << objects.dump() << (global_mip ? " global mip" : " global dvr")
+        << (projection == Projection::Perspective ? " perspective" : " parallel");
+  }
+}
+
+// Transfer functions, modulation and object opacity on a DVR scene with anisotropic spacing.
+TEST(ShearWarpModes, DvrWithModulationAndAnisotropicSpacing) {
+  std::mt19937 rng(5);
+  auto base = test::random_field({40, 36, 30}, rng);
+  auto volume = test::make_volume({40, 36, 30}, [&](const Eigen::Vector3d&) { return 0.0; }, {1.0, 1.0, 1.6});
+  volume->values = base->values;
+  volume->update_range();
+  const LabelVolume labels = test::random_labels(volume->grid, rng, 2);
+  const json tf = {{"points", {{0.0, 1, 0.8, 0.6, 0.0}, {0.3, 1, 0.5, 0.2, 0.05}, {1.0, 0.9, 0.9, 1.0, 0.4}}}};
+  const json objects = json::array({{{"label", 1}, {"mode", "dvr"}, {"tf", tf}, {"opacity", 0.7},
+                                     {"modulate", {{"by", "gradient"}, {"range", {0.0, 0.3}}}}},
+                                    {{"label", 2}, {"mode", "dvr"}, {"modulate", {{"by", "distance"}, {"to", 1}}}}});
+  ShearWarpPair p({{"objects", objects}}, volume, labels);
+  for (int view = 0; view < 3; ++view) {
+    const Camera camera(test::random_view(rng), volume->grid.bounding_radius(), kImage, kImage);
+    EXPECT_GT(test::psnr(reference_image(p, camera), p.shear_warp(camera)), kPsnrBound.at("dvr"));
+  }
+}
+
+// Contour compositing options (thesis §3.2) as a local mode.
+TEST(ShearWarpModes, ContourCompositingOptions) {
+  std::mt19937 rng(3);
+  auto volume = test::random_field({44, 44, 44}, rng);
+  const LabelVolume labels = test::random_labels(volume->grid, rng, 2);
+  for (const json& contour : {json{{"compositing", "mip-depth"}}, json{{"compositing", "lmip"}},
+                              json{{"compositing", "blend"}}, json{{"compositing", "blend"}, {"blend_opacity", "surfaceness"}},
+                              json{{"compositing", "mip"}, {"level_lines", {{"axis", "z"}, {"every", 8}, {"thickness", 2}}}}}) {
+    const json objects = json::array({{{"label", 1}, {"mode", "contour"}, {"contour", contour}},
+                                      {{"label", 2}, {"mode", "contour"}, {"contour", contour}}});
+    ShearWarpPair p({{"objects", objects}}, volume, labels);
+    const Camera camera(test::random_view(rng), volume->grid.bounding_radius(), kImage, kImage);
+    EXPECT_GT(test::psnr(reference_image(p, camera), p.shear_warp(camera)), kPsnrBound.at("contour")) << contour.dump();
+  }
+}
+
+// The order in which a ray meets objects: its drawn segments' styles with repeats in a row
+// merged. (A repeat is the same object left and re-entered through undrawn space: the
+// reference walks every cell a ray touches, shear-warp one voxel per slice, so a ray grazing a
+// concave corner may leave the object for one and not the other.)
+std::vector<int> objects_met(const std::vector<int>& styles) {
+  std::vector<int> out;
+  for (int s : styles)
+    if (out.empty() || out.back() != s) out.push_back(s);
+  return out;
+}
+
+// The local/global buffer rule keeps the reference's segment order: for opaque surfaces with
+// every member voxel on the surface (iso below all values), the styles flushed into a base-plane
+// pixel are the drawn segments of the ray through it, in ray order. Checked where the pixel's
+// 3x3 base-plane neighbourhood agrees (away from object boundaries, where nearest-voxel
+// projection and the reference's exact segments may differ by a pixel).
+TEST(ShearWarpOrder, PerPixelObjectOrderEqualsReferenceSegments) {
+  std::mt19937 rng(19);
+  for (int scene = 0; scene < 3; ++scene) {
+    auto volume = test::random_field({40, 40, 40}, rng);
+    const LabelVolume labels = test::random_labels(volume->grid, rng, 4);
+    json objects = json::array();
+    for (int l = 1; l <= 4; ++l) objects.push_back({{"label", l}, {"mode", "surface"}, {"iso", -1.0}, {"opacity", 1.0}});
+    ShearWarpPair p({{"objects", objects}}, volume, labels);
+    const Camera camera(test::random_view(rng), volume->grid.bounding_radius(), 64, 64);
+    shearwarp::ShearWarpOptions options;
+    options.record_order = true;
+    shearwarp::ShearWarpRenderer renderer(*p.bound, *p.lists, options);
+    renderer.render(camera, 0);
+    const auto& f = renderer.factorization();
+    const auto& order = renderer.order();
+    int checked = 0, multi = 0;
+    for (int y = 0; y < camera.height(); ++y)
+      for (int x = 0; x < camera.width(); ++x) {
+        const Eigen::Vector2d b = f.base_position(x + 0.5, y + 0.5);
+        const int bx = int(std::lround(b.x())), by = int(std::lround(b.y()));
+        if (bx < 1 || by < 1 || bx >= f.width - 1 || by >= f.height - 1) continue;
+        const auto& here = order[std::size_t(by) * std::size_t(f.width) + std::size_t(bx)];
+        bool uniform = true;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+            uniform = uniform && order[std::size_t(by + dy) * std::size_t(f.width) + std::size_t(bx + dx)] == here;
+        if (!uniform) continue;
+        std::vector<int> expected;
+        for (const Segment& s : p.reference->segments(camera.ray(x + 0.5, y + 0.5)))
+          if (s.style >= 0) expected.push_back(s.style);
+        EXPECT_EQ(objects_met(here), objects_met(expected)) << "pixel " << x << ", " << y;
+        ++checked;
+        multi += here.size() > 1;
+      }
+    EXPECT_GT(checked, camera.width() * camera.height() / 4);
+    EXPECT_GT(multi, 20);  // rays crossing several objects (or one object twice) were checked
+  }
+}
+
+// Clipping by the end mark equals lists built without the clipped voxels (their label
+// removed), and a clipped part drawn in another style equals that part as its own object.
+TEST(ShearWarpClipping, EndMarkEqualsRebuiltLists) {
+  std::mt19937 rng(23);
+  auto volume = test::random_field({40, 42, 38}, rng);
+  const LabelVolume labels = test::random_labels(volume->grid, rng, 3);
+  const Eigen::Vector3d point(20, 21, 19), normal = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  const json tf = {{"points", {{0.0, 1, 0.7, 0.5, 0.0}, {1.0, 1, 0.9, 0.8, 0.3}}}};
+  json objects = json::array({{{"label", 1}, {"mode", "dvr"}, {"tf", tf}, {"opacity", 0.8}, {"color", {1, 0.5, 0.2}}},
+                              {{"label", 2}, {"mode", "surface"}, {"iso", 0.3}, {"opacity", 0.6}, {"color", {0.2, 0.6, 1}}},
+                              {{"label", 3}, {"mode", "mip"}, {"opacity", 0.5}}});
+  const json plane = {{"point", {point.x(), point.y(), point.z()}}, {"normal", {normal.x(), normal.y(), normal.z()}},
+                      {"objects", {1, 2}}};
+  auto clipped = [&](std::uint16_t label, int i, int j, int k) {
+    return (label == 1 || label == 2) && (Eigen::Vector3d(i, j, k) - point).dot(normal) > 0;
+  };
+  const Grid& g = volume->grid;
+
+  // Dropped.
+  json drop_plane = plane;
+  drop_plane["clipped"] = "drop";
+  ShearWarpPair by_mark({{"objects", objects}, {"clip_planes", json::array({drop_plane})}}, volume, labels);
+  LabelVolume removed = labels;
+  for (int k = 0; k < g.dims[2]; ++k)
+    for (int j = 0; j < g.dims[1]; ++j)
+      for (int i = 0; i < g.dims[0]; ++i)
+        if (clipped(labels.at(i, j, k), i, j, k)) removed.labels[g.index(i, j, k)] = 0;
+  ShearWarpPair rebuilt({{"objects", objects}}, volume, removed);
+  for (int view = 0; view < 3; ++view) {
+    const Camera camera(test::random_view(rng), g.bounding_radius(), kImage, kImage);
+    const Image a = by_mark.shear_warp(camera), b = rebuilt.shear_warp(camera);
+    EXPECT_GT(test::psnr(b, a), 60) << "view " << view;
+  }
+
+  // Shown in another style: the clipped parts as objects 11 and 12 of that style.
+  json shown_plane = plane;
+  shown_plane["clipped"] = {{"mode", "xray"}, {"xray_scale", 0.05}};
+  ShearWarpPair shown({{"objects", objects}, {"clip_planes", json::array({shown_plane})}}, volume, labels);
+  LabelVolume relabelled = labels;
+  for (int k = 0; k < g.dims[2]; ++k)
+    for (int j = 0; j < g.dims[1]; ++j)
+      for (int i = 0; i < g.dims[0]; ++i)
+        if (clipped(labels.at(i, j, k), i, j, k)) relabelled.labels[g.index(i, j, k)] = std::uint16_t(10 + labels.at(i, j, k));
+  json with_parts = objects;
+  with_parts.push_back({{"label", 11}, {"mode", "xray"}, {"xray_scale", 0.05}, {"opacity", 0.8}, {"color", {1, 0.5, 0.2}}});
+  with_parts.push_back({{"label", 12}, {"mode", "xray"}, {"xray_scale", 0.05}, {"opacity", 0.6}, {"color", {0.2, 0.6, 1}}});
+  ShearWarpPair parts({{"objects", with_parts}}, volume, relabelled);
+  for (int view = 0; view < 3; ++view) {
+    const Camera camera(test::random_view(rng), g.bounding_radius(), kImage, kImage);
+    EXPECT_GT(test::psnr(parts.shear_warp(camera), shown.shear_warp(camera)), 60) << "view " << view;
+  }
+}
+
+// Bands of scanlines per thread: the same image for any thread count.
+TEST(ShearWarpThreads, SameImageForOneTwoAndThreeThreads) {
+  std::mt19937 rng(29);
+  auto volume = test::random_field({40, 40, 40}, rng);
+  const LabelVolume labels = test::random_labels(volume->grid, rng, 3);
+  const json objects = json::array({{{"label", 1}, {"mode", "dvr"}}, {{"label", 2}, {"mode", "contour"}},
+                                    {{"label", 3}, {"mode", "surface"}, {"opacity", 0.5}}});
+  ShearWarpPair p({{"objects", objects}}, volume, labels);
+  for (Projection projection : {Projection::Orthographic, Projection::Perspective}) {
+    const Camera camera(test::random_view(rng, 25, projection), volume->grid.bounding_radius(), kImage, kImage);
+    std::map<std::string, double> c1, c2;
+    const Image one = p.shear_warp(camera, 1, {}, &c1);
+    EXPECT_TRUE(identical(one, p.shear_warp(camera, 2, {}, &c2)));
+    EXPECT_TRUE(identical(one, p.shear_warp(camera, 3)));
+    EXPECT_EQ(c1.at("voxels_processed"), c2.at("voxels_processed"));
+    EXPECT_GT(c1.at("voxels_processed"), 0);
+    EXPECT_LE(c1.at("voxels_processed"), c1.at("voxels_stored"));
+  }
+}
+
+// Early ray termination skips voxels behind opaque base-plane pixels and changes the image
+// by no more than the remaining transparency.
+TEST(ShearWarpTermination, SkipsVoxelsAndKeepsTheImage) {
+  std::mt19937 rng(31);
+  auto volume = test::random_field({48, 48, 48}, rng);
+  const LabelVolume labels = test::uniform_labels(volume->grid);
+  const json tf = {{"points", {{0.0, 1, 1, 1, 0.0}, {0.3, 1, 0.8, 0.6, 0.4}, {1.0, 1, 1, 1, 1.0}}}};
+  ShearWarpPair p({{"objects", json::array({{{"label", 1}, {"mode", "dvr"}, {"tf", tf}}})}}, volume, labels);
+  const Camera camera(test::random_view(rng), volume->grid.bounding_radius(), kImage, kImage);
+  std::map<std::string, double> all, terminated;
+  const Image full = p.shear_warp(camera, 0, {}, &all);
+  shearwarp::ShearWarpOptions ert;
+  ert.termination_opacity = 0.99;
+  const Image early = p.shear_warp(camera, 0, ert, &terminated);
+  EXPECT_LT(terminated.at("voxels_processed"), 0.9 * all.at("voxels_processed"));
+  EXPECT_LE(compare_images(full, early).max_abs, 0.011);
+}
+
+}  // namespace
+}  // namespace fcv

@@ -1,0 +1,286 @@
+// The two levels: segments and representatives along a ray, the global modes, hidden objects,
+// clipping planes, determinism, and bad input (issue: "Correctness tests", "Bad input").
+#include "core/error.h"
+#include "core/registry.h"
+#include "tests/twolevel/twolevel_test_util.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+namespace fcv {
+namespace {
+
+using nlohmann::json;
+using test::make_caster;
+using test::make_labels;
+using test::make_volume;
+using test::ray_through;
+using ::testing::HasSubstr;
+
+// A 40 x 8 x 8 bar, along x: voxels 0-9 object A (label 1), 10-19 object B (label 2), 20-29 A
+// again, 30-39 background; values rise along x. World x = index - 19.5.
+struct Bar {
+  std::shared_ptr<Volume> volume = make_volume({40, 8, 8}, [](const Eigen::Vector3d& p) { return 0.2 + 0.01 * (p.x() + 19.5); });
+  LabelVolume labels = make_labels(volume->grid, [](const Eigen::Vector3d& p) {
+    const double i = p.x() + 19.5;
+    return std::uint16_t(i < 9.75 ? 1 : i < 19.75 ? 2 : i < 29.75 ? 1 : 0);
+  });
+  // Enters the box (index x = 0) at t = 10.5; index x = i at t = 10.5 + i.
+  Ray ray = ray_through({-30, 0.2, 0.1}, {1, 0, 0});
+  static double t_of_index(double i) { return 10.5 + i; }
+};
+
+json bar_objects(const std::string& mode_a, const std::string& mode_b, bool b_visible = true) {
+  return json::array({{{"label", 1}, {"mode", mode_a}, {"color", {1, 0, 0}}, {"opacity", 0.6}},
+                      {{"label", 2}, {"mode", mode_b}, {"color", {0, 1, 0}}, {"opacity", 0.5}, {"visible", b_visible}}});
+}
+
+TEST(TwoLevelSegments, RayThroughABAGivesThreeRepresentativesInOrder) {
+  Bar bar;
+  const auto caster = make_caster({{"objects", bar_objects("dvr", "mip")}}, bar.volume, bar.labels);
+  const RayResult r = caster.cast(bar.ray);
+  ASSERT_EQ(r.segments.size(), 4u);
+  const std::uint16_t labels[] = {1, 2, 1, 0};
+  const int styles[] = {0, 1, 0, -1};
+  const double bounds[] = {0, 9.5, 19.5, 29.5, 39};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(r.segments[i].label, labels[i]);
+    EXPECT_EQ(r.segments[i].style, styles[i]);
+    EXPECT_NEAR(r.segments[i].t_enter, Bar::t_of_index(bounds[i]), 1e-9);
+    EXPECT_NEAR(r.segments[i].t_exit, Bar::t_of_index(bounds[i + 1]), 1e-9);
+  }
+  ASSERT_EQ(r.representatives.size(), 3u);
+  EXPECT_EQ(r.representatives[0].label, 1);
+  EXPECT_EQ(r.representatives[1].label, 2);
+  EXPECT_EQ(r.representatives[2].label, 1);
+  EXPECT_LT(r.representatives[0].t_exit, r.representatives[1].t_enter + 1e-12);
+  EXPECT_LT(r.representatives[1].t_exit, r.representatives[2].t_enter + 1e-12);
+}
+
+TEST(TwoLevelGlobal, DvrCompositesRepresentativesFrontToBack) {
+  Bar bar;
+  const auto caster = make_caster({{"objects", bar_objects("dvr", "mip")}}, bar.volume, bar.labels);
+  const RayResult r = caster.cast(bar.ray);
+  ASSERT_EQ(r.representatives.size(), 3u);
+  // Thesis §2.3.2: DVR compositing of the representatives, C = sum_i c_i prod_{j<i} (1 - a_j).
+  Rgba expected = Rgba::Zero();
+  double transparency = 1;
+  for (const auto& rep : r.representatives) {
+    expected += transparency * rep.rgba;
+    transparency *= 1 - rep.rgba[3];
+  }
+  EXPECT_LT((r.pixel - expected).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT(r.pixel[3], 0.3);
+}
+
+TEST(TwoLevelGlobal, MipOfMipTakesTheLargestMaximumInItsObjectsColour) {
+  Bar bar;
+  const auto caster = make_caster({{"global", "mip"}, {"objects", bar_objects("mip", "mip")}}, bar.volume, bar.labels);
+  const RayResult r = caster.cast(bar.ray);
+  ASSERT_EQ(r.representatives.size(), 3u);
+  // Each representative is its segment's maximum: the value at the segment's far end.
+  EXPECT_NEAR(r.representatives[0].value, 0.2 + 0.01 * 9.5, 1e-7);
+  EXPECT_NEAR(r.representatives[1].value, 0.2 + 0.01 * 19.5, 1e-7);
+  EXPECT_NEAR(r.representatives[2].value, 0.2 + 0.01 * 29.5, 1e-7);
+  // MIP of MIP: the third (largest maximum), red like its object.
+  EXPECT_EQ(r.pixel, r.representatives[2].rgba);
+  EXPECT_GT(r.pixel[0], 0);
+  EXPECT_EQ(r.pixel[1], 0);
+}
+
+TEST(TwoLevelGlobal, CompositeGlobalByHand) {
+  Representative a, b;
+  a.rgba = {0.5, 0, 0, 0.5};
+  a.intensity = 0.4;
+  b.rgba = {0, 0.25, 0, 0.25};
+  b.intensity = 0.9;
+  const Rgba over = composite_global(GlobalMode::Dvr, {a, b});
+  EXPECT_DOUBLE_EQ(over[0], 0.5);
+  EXPECT_DOUBLE_EQ(over[1], 0.125);
+  EXPECT_DOUBLE_EQ(over[3], 0.625);
+  EXPECT_EQ(composite_global(GlobalMode::Mip, {a, b}), b.rgba);
+  b.intensity = 0.4;  // equal: the front-most wins
+  EXPECT_EQ(composite_global(GlobalMode::Mip, {a, b}), a.rgba);
+}
+
+TEST(TwoLevelObjects, HiddenObjectKeepsItsSegmentButGivesNoRepresentative) {
+  Bar bar;
+  const auto caster = make_caster({{"objects", bar_objects("dvr", "mip", false)}}, bar.volume, bar.labels);
+  const RayResult r = caster.cast(bar.ray);
+  ASSERT_EQ(r.segments.size(), 4u);
+  ASSERT_EQ(r.representatives.size(), 2u);
+  EXPECT_EQ(r.representatives[0].label, 1);
+  EXPECT_EQ(r.representatives[1].label, 1);
+  EXPECT_NEAR(r.representatives[1].t_enter, Bar::t_of_index(19.5), 1e-9);
+  EXPECT_LT((r.pixel - composite_global(GlobalMode::Dvr, r.representatives)).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+TEST(TwoLevelObjects, ObjectWithoutEntryIsNotDrawn) {
+  Bar bar;
+  const auto caster = make_caster({{"objects", json::array({{{"label", 2}, {"mode", "mip"}}})}}, bar.volume, bar.labels);
+  const RayResult r = caster.cast(bar.ray);
+  ASSERT_EQ(r.representatives.size(), 1u);
+  EXPECT_EQ(r.representatives[0].label, 2);
+}
+
+TEST(TwoLevelClipping, DroppedPartEndsTheSegmentAtThePlane) {
+  Bar bar;
+  const json plane = {{"normal", {1, 0, 0}}, {"point", {25, 0, 0}}, {"objects", {1}}};
+  const auto caster = make_caster({{"objects", bar_objects("dvr", "mip")}, {"clip_planes", {plane}}}, bar.volume, bar.labels);
+  const RayResult r = caster.cast(bar.ray);
+  ASSERT_EQ(r.representatives.size(), 3u);
+  EXPECT_NEAR(r.representatives[2].t_exit, Bar::t_of_index(25), 1e-9);
+  ASSERT_EQ(r.segments.size(), 5u);
+  EXPECT_EQ(r.segments[3].style, -1);  // the dropped part
+  EXPECT_NEAR(r.segments[3].t_enter, Bar::t_of_index(25), 1e-9);
+  EXPECT_NEAR(r.segments[3].t_exit, Bar::t_of_index(29.5), 1e-9);
+}
+
+TEST(TwoLevelClipping, ClippedPartShownInAnotherMode) {
+  Bar bar;
+  const json plane = {{"normal", {1, 0, 0}}, {"point", {25, 0, 0}}, {"objects", {1}},
+                      {"clipped", {{"mode", "mip"}, {"color", {0, 0, 1}}, {"opacity", 1}}}};
+  const auto caster = make_caster({{"objects", bar_objects("dvr", "mip")}, {"clip_planes", {plane}}}, bar.volume, bar.labels);
+  ASSERT_EQ(caster.scene().styles.size(), 3u);
+  EXPECT_EQ(caster.scene().styles[2].mode, LocalMode::Mip);
+  EXPECT_EQ(caster.scene().styles[2].clipped_from, 0);
+  const RayResult r = caster.cast(bar.ray);
+  ASSERT_EQ(r.representatives.size(), 4u);
+  EXPECT_EQ(r.representatives[3].style, 2);
+  EXPECT_EQ(r.representatives[3].label, 1);
+  EXPECT_NEAR(r.representatives[3].t_enter, Bar::t_of_index(25), 1e-9);
+  EXPECT_NEAR(r.representatives[3].value, 0.2 + 0.01 * 29.5, 1e-7);
+  EXPECT_GT(r.representatives[3].rgba[2], 0);
+  EXPECT_EQ(r.representatives[3].rgba[0], 0);
+}
+
+TEST(TwoLevelClipping, PlaneCutsOnlyTheObjectsItNames) {
+  Bar bar;
+  const json plane = {{"normal", {-1, 0, 0}}, {"point", {15, 0, 0}}, {"objects", {2}}};
+  const auto caster = make_caster({{"objects", bar_objects("dvr", "mip")}, {"clip_planes", {plane}}}, bar.volume, bar.labels);
+  const RayResult r = caster.cast(bar.ray);
+  ASSERT_EQ(r.representatives.size(), 3u);
+  EXPECT_NEAR(r.representatives[0].t_exit, Bar::t_of_index(9.5), 1e-9);     // A uncut
+  EXPECT_NEAR(r.representatives[1].t_enter, Bar::t_of_index(15), 1e-9);     // B starts at the plane
+  EXPECT_NEAR(r.representatives[2].t_enter, Bar::t_of_index(19.5), 1e-9);   // A uncut
+}
+
+// Three labelled balls in every mode, a clipping plane, modulation by distance and gradient.
+TwoLevelRayCaster every_mode_caster(LocalMode last_mode, const std::string& global) {
+  auto volume = make_volume({36, 30, 28}, [](const Eigen::Vector3d& p) {
+    return std::exp(-(p - Eigen::Vector3d(-6, 0, 0)).squaredNorm() / 40) +
+           0.7 * std::exp(-(p - Eigen::Vector3d(7, 3, -2)).squaredNorm() / 25) + 0.01 * p.y();
+  });
+  LabelVolume labels = make_labels(volume->grid, [](const Eigen::Vector3d& p) {
+    if ((p - Eigen::Vector3d(-6, 0, 0)).norm() < 6) return std::uint16_t(1);
+    if ((p - Eigen::Vector3d(7, 3, -2)).norm() < 5) return std::uint16_t(2);
+    return std::uint16_t(p.z() > 5 ? 3 : 0);
+  });
+  const json objects = json::array({
+      {{"label", 1}, {"mode", "dvr"}, {"modulate", {{"by", "distance"}, {"to", 2}, {"range", {0, 12}}}}},
+      {{"label", 2}, {"mode", "surface"}, {"iso", 0.5}, {"modulate", {{"by", "gradient"}, {"range", {0.0, 0.3}}}}},
+      {{"label", 3}, {"mode", to_string(last_mode)}, {"opacity", 0.5}},
+  });
+  const json plane = {{"normal", {0, 1, 1}}, {"objects", {1, 3}}, {"clipped", {{"mode", "contour"}}}};
+  return make_caster({{"global", global}, {"objects", objects}, {"clip_planes", {plane}}, {"step", 0.3}}, volume,
+                     std::move(labels));
+}
+
+TEST(TwoLevelDeterminism, SameImageWithOneAndTwoThreads) {
+  for (LocalMode mode : {LocalMode::Mip, LocalMode::Xray, LocalMode::Contour, LocalMode::Lmip}) {
+    const auto caster = every_mode_caster(mode, mode == LocalMode::Mip ? "mip" : "dvr");
+    for (Projection projection : {Projection::Orthographic, Projection::Perspective}) {
+      CameraSpec spec;
+      spec.azimuth_deg = 40;
+      spec.elevation_deg = 25;
+      spec.projection = projection;
+      const Camera camera(spec, caster.volume().grid.bounding_radius(), 40, 32);
+      const Image one = caster.render(camera, 1), two = caster.render(camera, 2);
+      ASSERT_EQ(one.pixels.size(), two.pixels.size());
+      EXPECT_EQ(std::memcmp(one.pixels.data(), two.pixels.data(), one.bytes()), 0) << to_string(mode);
+      float sum = 0;
+      for (float v : one.pixels) sum += v;
+      EXPECT_GT(sum, 1.0f) << "the image is not empty";
+    }
+  }
+}
+
+// ---- bad input --------------------------------------------------------------------------
+
+std::string input_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+TEST(TwoLevelBadInput, UnknownModeNamesTheField) {
+  const Scene s = test::inline_scene({{"objects", json::array({{{"label", 1}, {"mode", "sparkle"}}})}});
+  const std::string e = input_error([&] { parse_twolevel_scene(s, LocalMode::Dvr); });
+  EXPECT_THAT(e, HasSubstr("objects[0].mode"));
+  EXPECT_THAT(e, HasSubstr("sparkle"));
+}
+
+TEST(TwoLevelBadInput, ZeroOrNegativeStep) {
+  for (double step : {0.0, -0.5}) {
+    const Scene s = test::inline_scene({{"step", step}});
+    EXPECT_THAT(input_error([&] { parse_twolevel_scene(s, LocalMode::Dvr); }), HasSubstr("step"));
+  }
+}
+
+TEST(TwoLevelBadInput, OrthographicCameraInsideTheVolume) {
+  const Scene s = test::inline_scene({{"camera", {{"projection", "orthographic"}, {"distance", 0.5}}}});
+  EXPECT_THAT(input_error([&] { parse_twolevel_scene(s, LocalMode::Dvr); }), HasSubstr("camera.distance"));
+  const Scene inside_perspective = test::inline_scene({{"camera", {{"projection", "perspective"}, {"distance", 0.5}}}});
+  EXPECT_NO_THROW(parse_twolevel_scene(inside_perspective, LocalMode::Dvr));
+}
+
+TEST(TwoLevelBadInput, ImageSize) {
+  for (const json& size : {json{0, 10}, json{20000, 10}})
+    EXPECT_THAT(input_error([&] { test::inline_scene({{"image", size}}); }), HasSubstr("image"));
+}
+
+TEST(TwoLevelBadInput, UnknownFieldsOfAClipPlaneOrObject) {
+  const Scene s = test::inline_scene({{"clip_planes", {{{"normal", {0, 0, 0}}}}}});
+  EXPECT_THAT(input_error([&] { parse_twolevel_scene(s, LocalMode::Dvr); }), HasSubstr("clip_planes[0].normal"));
+  const Scene twice = test::inline_scene({{"objects", json::array({{{"label", 1}}, {{"label", 1}}})}});
+  EXPECT_THAT(input_error([&] { parse_twolevel_scene(twice, LocalMode::Dvr); }), HasSubstr("objects[1].label"));
+}
+
+std::unique_ptr<Variant> prepared(const json& fields) {
+  auto v = VariantRegistry::find("twolevel", "reference").create();
+  v->prepare(test::inline_scene(fields), RenderSettings{1});
+  return v;
+}
+
+TEST(TwoLevelBadInput, LabelVolumeOfOtherDimensions) {
+  const std::string e = input_error([] {
+    prepared({{"dataset", "phantom-spheres:size=20"}, {"labels", "phantom-labels:size=16"}, {"image", {8, 8}}});
+  });
+  EXPECT_THAT(e, HasSubstr("labels"));
+  EXPECT_THAT(e, HasSubstr("16x16x16"));
+}
+
+TEST(TwoLevelBadInput, AbsentLabelWarnsAndTheRestRenders) {
+  testing::internal::CaptureStderr();
+  auto v = prepared({{"dataset", "phantom-spheres:size=24"},
+                     {"labels", "phantom-labels:size=24"},
+                     {"image", {16, 16}},
+                     {"objects", json::array({{{"label", 1}, {"mode", "mip"}}, {{"label", 9}, {"mode", "dvr"}}})}});
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_THAT(err, HasSubstr("objects[1].label"));
+  EXPECT_THAT(err, HasSubstr("label 9"));
+  const RenderOutput out = v->render();
+  float alpha = 0;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) alpha += out.image.rgba(x, y)[3];
+  EXPECT_GT(alpha, 0.5f);
+  EXPECT_EQ(out.counters.at("rays"), 256);
+}
+
+}  // namespace
+}  // namespace fcv
