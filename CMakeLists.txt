@@ -61,7 +61,9 @@ target_link_libraries(fcv_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
 # ---- datasets: readers, procedural generators, the name registry
 file(GLOB FCV_DATASET_SOURCES CONFIGURE_DEPENDS datasets/src/*.cpp)
 add_library(fcv_datasets STATIC ${FCV_DATASET_SOURCES})
-target_link_libraries(fcv_datasets PUBLIC fcv_core PRIVATE ${VTK_LIBRARIES})
+find_package(ZLIB REQUIRED)
+target_link_libraries(fcv_datasets PUBLIC fcv_core PRIVATE ${VTK_LIBRARIES} ZLIB::ZLIB)
+target_compile_definitions(fcv_datasets PRIVATE FCV_WITH_ZLIB)   # gzip-encoded NRRD data
 
 # ---- techniques: one object library per folder in reference/ and accelerated/.
 # Object libraries keep each variant's static registration (core/registry.h) in the link.

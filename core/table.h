@@ -8,7 +8,7 @@ namespace fcv {
 struct Column {
   std::string name;
   bool numeric = true;
-  std::vector<double> values;     // numeric columns
+  std::vector<double> values;     // numeric columns; NaN marks a missing value (e.g. cars' empty MPG)
   std::vector<std::string> text;  // text columns
   std::size_t size() const { return numeric ? values.size() : text.size(); }
 };

@@ -248,13 +248,18 @@ def speed_error_chart(technique, dataset, records, kind, charts_dir, variant_sty
         ax.scatter([t], [e], marker=marker, s=64 if peer else 48, zorder=3,
                    facecolors="none" if peer else colour, edgecolors=colour, linewidths=1.6,
                    label=variant_label(r))
-    front = pareto_front([(t, e) for t, e, _ in points], kind)
-    if len(front) > 1:
-        ax.plot([p[0] for p in front], [p[1] for p in front], color="tab:red", linewidth=1, linestyle="--",
-                zorder=2, label="Pareto front")
-    elif front:
-        ax.scatter([front[0][0]], [front[0][1]], s=180, facecolors="none", edgecolors="tab:red", zorder=2,
-                   label="Pareto front")
+    cases = []  # a front per case: variants of different scenes do not compete
+    for _, _, r in points:
+        if r["case"] not in cases:
+            cases.append(r["case"])
+    for case in cases:
+        front = pareto_front([(t, e) for t, e, r in points if r["case"] == case], kind)
+        if len(front) > 1:
+            ax.plot([p[0] for p in front], [p[1] for p in front], color="tab:red", linewidth=1, linestyle="--",
+                    zorder=2, label="Pareto front (per case)")
+        elif front:
+            ax.scatter([front[0][0]], [front[0][1]], s=180, facecolors="none", edgecolors="tab:red", zorder=2,
+                       label="Pareto front (per case)")
     budgets = {json.dumps(r.get("budget"), sort_keys=True): r.get("budget") for r in records}
     for b in budgets.values():
         limit = (b or {}).get("psnr_db_min" if kind == "image" else "rms_rel_max")

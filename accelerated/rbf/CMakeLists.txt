@@ -10,3 +10,5 @@ if(FCV_WITH_OPENCL AND TARGET OpenCL::OpenCL)
   target_compile_definitions(fcv_accelerated_rbf PUBLIC FCV_RBF_OPENCL=1
     CL_HPP_TARGET_OPENCL_VERSION=300 CL_HPP_MINIMUM_OPENCL_VERSION=200)
 endif()
+# The vtk-gaussian peer (vtk_gaussian_peer.cpp): vtkPointInterpolator with vtkGaussianKernel.
+target_link_libraries(fcv_accelerated_rbf PUBLIC ${VTK_LIBRARIES})

@@ -76,9 +76,12 @@ void Octree::build(int cell, std::vector<std::uint32_t> listed, const std::vecto
       std::vector<double> coords;
       coords.reserve(centres_inside.size());
       for (std::uint32_t i : centres_inside) coords.push_back(model_->centers[i][a]);
-      std::nth_element(coords.begin(), coords.begin() + std::ptrdiff_t(coords.size() / 2), coords.end());
+      const auto upper = coords.begin() + std::ptrdiff_t(coords.size() / 2);
+      std::nth_element(coords.begin(), upper, coords.end());
+      double median = *upper;
+      if (coords.size() % 2 == 0) median = 0.5 * (median + *std::max_element(coords.begin(), upper));
       const double margin = 0.1 * (parent.hi[a] - parent.lo[a]);
-      split[a] = std::clamp(coords[coords.size() / 2], parent.lo[a] + margin, parent.hi[a] - margin);
+      split[a] = std::clamp(median, parent.lo[a] + margin, parent.hi[a] - margin);
     }
   }
   std::array<OctreeCell, 8> children;
@@ -139,6 +142,7 @@ void Octree::make_leaf(int cell, std::vector<std::uint32_t> listed) {
     }
     std::sort(listed.begin(), listed.end());
   }
+  for (double e : leaf.corner_error) leaf.has_corner_error = leaf.has_corner_error || e != 0;
   leaf.offset = std::uint32_t(rbfs_.size());
   leaf.count = std::uint32_t(listed.size());
   leaf.padded = leaf.count;
@@ -176,6 +180,7 @@ int Octree::leaf_of(const Eigen::Vector3d& x) const {
 
 double Octree::corner_error(int leaf, const Eigen::Vector3d& x) const {
   const OctreeCell& c = cells_[std::size_t(leaf)];
+  if (!c.has_corner_error) return 0;
   const Eigen::Vector3d u = (x - c.lo).cwiseQuotient(c.hi - c.lo).cwiseMax(0.0).cwiseMin(1.0);
   double e = 0;
   for (int k = 0; k < 8; ++k) {

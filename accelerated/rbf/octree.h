@@ -31,8 +31,8 @@
 namespace fcv::rbf {
 
 struct OctreeCell {
-  Eigen::Vector3d lo, hi;
-  Eigen::Vector3d split;           // inner cells: the children's common corner
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+  Eigen::Vector3d split = Eigen::Vector3d::Zero();  // inner cells: the children's common corner
   int first_child = -1;            // inner cells: 8 consecutive cells, child index = x + 2y + 4z (bit set: high side)
   int depth = 0;
   // Leaves:
@@ -42,6 +42,7 @@ struct OctreeCell {
   std::uint32_t listed = 0;        // RBFs whose radius reaches the cell (before n-truncation)
   std::uint32_t passes = 1;        // fragment-program passes for this cell
   std::array<double, 8> corner_error{};  // omitted part at the corners (corner index as child index)
+  bool has_corner_error = false;
   bool leaf() const { return first_child < 0; }
 };
 

@@ -158,46 +158,60 @@ class OctreeOpenCl : public Variant {
     const RenderFrame& frame = *frame_;
     const CellTraversal traversal(*octree_, frame);
     std::vector<FragmentBatches> tiles(traversal.tiles());
-    parallel_for(0, tiles.size(), threads_, [&](std::size_t t) { tiles[t] = traversal.tile(t); });
-    FragmentBatches all;
+    std::vector<OctreeWork> tile_work(tiles.size());
+    parallel_for(0, tiles.size(), threads_, [&](std::size_t t) {
+      tiles[t] = traversal.tile(t);
+      tile_work[t] = traversal.work(tiles[t]);
+    });
+    // The tiles' batches one after another: batch offsets per tile, then a parallel fill.
+    std::vector<std::size_t> first_batch(tiles.size() + 1, 0);
     OctreeWork work;
-    for (const FragmentBatches& t : tiles) {
-      all.leaf.insert(all.leaf.end(), t.leaf.begin(), t.leaf.end());
-      all.lanes.insert(all.lanes.end(), t.lanes.begin(), t.lanes.end());
-      all.field_index.insert(all.field_index.end(), t.field_index.begin(), t.field_index.end());
-      all.position.insert(all.position.end(), t.position.begin(), t.position.end());
-      work.add(traversal.work(t));
+    for (std::size_t t = 0; t < tiles.size(); ++t) {
+      first_batch[t + 1] = first_batch[t] + tiles[t].size();
+      work.add(tile_work[t]);
     }
+    const std::size_t batches = first_batch.back(), n = batches * kBatch;
+    std::vector<int> batch_leaf(batches);
+    std::vector<float> fx(n), fy(n), fz(n);
+    parallel_for(0, tiles.size(), threads_, [&](std::size_t t) {
+      const FragmentBatches& tile = tiles[t];
+      for (std::size_t b = 0; b < tile.size(); ++b) {
+        batch_leaf[first_batch[t] + b] = tile.leaf[b];
+        const Eigen::Vector3d& centre = leaf_centre_[std::size_t(tile.leaf[b])];
+        for (std::size_t p = 0; p < std::size_t(kBatch); ++p) {
+          const std::size_t i = (first_batch[t] + b) * kBatch + p;
+          const Eigen::Vector3d local = tile.position[b * kBatch + p] - centre;
+          fx[i] = float(local.x());
+          fy[i] = float(local.y());
+          fz[i] = float(local.z());
+        }
+      }
+    });
     RenderOutput out;
     out.field.resize(frame.fragment_count());
     double kernel_ms = 0;
-    if (all.size() > 0) {
-      const std::size_t n = all.position.size();
-      std::vector<float> fx(n), fy(n), fz(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3d local = all.position[i] - leaf_centre_[std::size_t(all.leaf[i / kBatch])];
-        fx[i] = float(local.x());
-        fy[i] = float(local.y());
-        fz[i] = float(local.z());
-      }
+    if (batches > 0) {
       cl::Buffer bx = store(fx), by = store(fy), bz = store(fz);
-      cl::Buffer leaves(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, all.leaf.size() * sizeof(int), all.leaf.data());
+      cl::Buffer leaves(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, batches * sizeof(int), batch_leaf.data());
       cl::Buffer result(context_, CL_MEM_WRITE_ONLY, n * sizeof(float));
       int arg = 0;
       for (const cl::Buffer* b : {&bx, &by, &bz, &leaves, &leaf_rbfs_, &cx_, &cy_, &cz_, &a_, &w_}) reconstruct_.setArg(arg++, *b);
       reconstruct_.setArg(arg++, cl_uint(std::min<std::uint32_t>(octree_->pass_size(), 1u << 30)));
       reconstruct_.setArg(arg++, result);
       cl::Event done;
-      queue_.enqueueNDRangeKernel(reconstruct_, cl::NullRange, cl::NDRange(all.size()), cl::NullRange, nullptr, &done);
+      queue_.enqueueNDRangeKernel(reconstruct_, cl::NullRange, cl::NDRange(batches), cl::NullRange, nullptr, &done);
       std::vector<float> values(n);
       queue_.enqueueReadBuffer(result, CL_TRUE, 0, n * sizeof(float), values.data());
       kernel_ms += 1e-6 * double(done.getProfilingInfo<CL_PROFILING_COMMAND_END>() - done.getProfilingInfo<CL_PROFILING_COMMAND_START>());
       const float bias = float(model_->bias);
-      parallel_for(0, all.size(), threads_, [&](std::size_t b) {
-        for (int p = 0; p < all.lanes[b]; ++p) {  // Fig. 5: "add bias and interpolated error"
-          const std::size_t i = b * kBatch + std::size_t(p);
-          out.field[all.field_index[i]] = double(values[i] + bias + float(octree_->corner_error(all.leaf[b], all.position[i])));
-        }
+      parallel_for(0, tiles.size(), threads_, [&](std::size_t t) {
+        const FragmentBatches& tile = tiles[t];
+        for (std::size_t b = 0; b < tile.size(); ++b)
+          for (std::size_t p = 0; p < std::size_t(tile.lanes[b]); ++p) {  // Fig. 5: "add bias and interpolated error"
+            const float v = values[(first_batch[t] + b) * kBatch + p];
+            out.field[tile.field_index[b * kBatch + p]] =
+                double(v + bias + float(octree_->corner_error(tile.leaf[b], tile.position[b * kBatch + p])));
+          }
       });
     }
     std::vector<Eigen::Vector3d> gradients;
@@ -242,7 +256,9 @@ class OctreeOpenCl : public Variant {
     if (v.empty()) return cl::Buffer(context_, CL_MEM_READ_ONLY, 16);
     if (!half_) return cl::Buffer(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(float), const_cast<float*>(v.data()));
     std::vector<std::uint16_t> h(v.size());
-    for (std::size_t i = 0; i < v.size(); ++i) h[i] = to_half(v[i]);
+    parallel_for(0, (v.size() + 4095) / 4096, threads_, [&](std::size_t c) {
+      for (std::size_t i = c * 4096; i < std::min(v.size(), (c + 1) * 4096); ++i) h[i] = to_half(v[i]);
+    });
     return cl::Buffer(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, h.size() * sizeof(std::uint16_t), h.data());
   }
 

@@ -418,13 +418,16 @@ Image ShearWarpRenderer::render(const Camera& camera, int threads, std::map<std:
   for (std::size_t s = 0; s < b.scene.styles.size(); ++s)
     if (b.scene.styles[s].mode == LocalMode::Contour)
       view_weights_[s].update(frame.view, b.scene.styles[s].contour.exponent);
-  opacity_correction_.resize(kCorrectionSteps + 2);
-  for (int i = 0; i <= kCorrectionSteps; ++i) {
-    const Eigen::Vector4f white(1, 1, 1, float(i) / kCorrectionSteps);
-    opacity_correction_[std::size_t(i)] =
-        float(dvr_sample(white, 1.0, frame.length_voxels, Eigen::Vector3d::Zero(), frame.view, b.scene.material)[3]);
+  if (opacity_correction_.empty() || correction_length_ != frame.length_voxels) {  // the step changes with the view
+    correction_length_ = frame.length_voxels;
+    opacity_correction_.resize(kCorrectionSteps + 2);
+    for (int i = 0; i <= kCorrectionSteps; ++i) {
+      const Eigen::Vector4f white(1, 1, 1, float(i) / kCorrectionSteps);
+      opacity_correction_[std::size_t(i)] =
+          float(dvr_sample(white, 1.0, frame.length_voxels, Eigen::Vector3d::Zero(), frame.view, b.scene.material)[3]);
+    }
+    opacity_correction_[kCorrectionSteps + 1] = opacity_correction_[kCorrectionSteps];
   }
-  opacity_correction_[kCorrectionSteps + 1] = opacity_correction_[kCorrectionSteps];
   frame.depth = voxel_depth(f, b.grid(), frame.view, b.summary.bounding_radius);
 
   const std::size_t pixels = std::size_t(f.width) * std::size_t(f.height);

@@ -132,7 +132,8 @@ class ShearWarpRenderer {
   ShearWarpOptions options_;
   ShadingTable shading_;
   std::vector<ViewWeightTable> view_weights_;  // per style (contour styles only)
-  std::vector<float> opacity_correction_;      // DVR: corrected opacity over [0, 1]
+  std::vector<float> opacity_correction_;      // DVR: corrected opacity over [0, 1] for a slice step of
+  double correction_length_ = 0;               // this many voxels
   std::vector<int> kernel_of_style_;
   Factorization factorization_;
   std::vector<LocalPixel> local_;

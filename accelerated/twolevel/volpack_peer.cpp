@@ -103,7 +103,7 @@ class VolPackPeer : public Variant {
       double x, y, z;
       vpNormal(n, &x, &y, &z);
       const Eigen::Vector3d c = phong_headlight(colour_, Eigen::Vector3d(x, y, z).normalized(), view, bound_->scene.material);
-      for (int i = 0; i < 3; ++i) shade_table_[n][i] = float(std::min(c[i], 1.0));
+      for (int i = 0; i < 3; ++i) shade_table_[n][i] = float(255.0 * std::min(c[i], 1.0));  // VolPack's colour scale
     }
     check(vpRenderClassifiedVolume(vpc_), "vpRenderClassifiedVolume");
     RenderOutput out;

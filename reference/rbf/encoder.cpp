@@ -289,6 +289,7 @@ EncodeResult encode(const ScalarPoints& input, const EncoderOptions& opt) {
 
   std::vector<double> residual(n);
   RoundReport report;
+  std::size_t previous_first_new = 0;  // first RBF added in the previous round
   double best_rms = std::numeric_limits<double>::infinity();
   int rounds_without_gain = 0;
   for (int round = 0;; ++round) {
@@ -371,14 +372,16 @@ EncodeResult encode(const ScalarPoints& input, const EncoderOptions& opt) {
     model.weights = solution.weights;
     model.bias = solution.bias;
 
-    // 4. Back-fitting: the new widths once more by LM, now against what the model leaves around
-    //    each of them with its own contribution added back, then the weights again; kept only
-    //    if the fitted error drops.
+    // 4. Back-fitting: the widths of this round's and the previous round's RBFs once more by LM,
+    //    now against what the model leaves around each of them with its own contribution added
+    //    back, then the weights again; kept only if the fitted error drops.
+    const std::size_t refit_from = std::min(first_new, previous_first_new);
+    previous_first_new = first_new;
     if (!placements.empty()) {
       const TruncatedSum sum(model, bins, pts.positions, solve_settings.basis_cutoff);
-      std::vector<WidthFit> refits(placements.size());
-      parallel_for(0, placements.size(), opt.threads, [&](std::size_t k) {
-        const std::size_t i = first_new + k;
+      std::vector<WidthFit> refits(model.size() - refit_from);
+      parallel_for(0, refits.size(), opt.threads, [&](std::size_t k) {
+        const std::size_t i = refit_from + k;
         const Eigen::Vector3d& c = model.centers[i];
         const double s2 = model.widths[i] * model.widths[i];
         refits[k] = fit_local_width(opt.basis, c, model.widths[i], pts.positions, bins, min_width, max_width,
@@ -389,8 +392,8 @@ EncodeResult encode(const ScalarPoints& input, const EncoderOptions& opt) {
       });
       Model trial = model;
       for (std::size_t k = 0; k < refits.size(); ++k)
-        if (refits[k].accepted) trial.widths[first_new + k] = refits[k].width;
-      normal_equations.update(trial, first_new);
+        if (refits[k].accepted) trial.widths[refit_from + k] = refits[k].width;
+      normal_equations.update(trial, refit_from);
       const WeightSolution refined = normal_equations.solve();
       if (refined.sse < solution.sse) {
         model.widths = trial.widths;
@@ -399,7 +402,7 @@ EncodeResult encode(const ScalarPoints& input, const EncoderOptions& opt) {
         solution = refined;
         report.refined = true;
       } else {
-        normal_equations.update(model, first_new);  // back to the widths kept
+        normal_equations.update(model, refit_from);  // back to the widths kept
       }
     }
     report.rcond = solution.rcond;

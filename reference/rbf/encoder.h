@@ -12,8 +12,9 @@
 //     (width_fit.h), rejected and reported when LM fails;
 //  3. all weights and the bias by regularized linear least squares (least_squares.h) on a fit
 //     sample (every point, or a seeded random subset of max_fit_points);
-//  3b. back-fitting: the new widths by LM once more, against what the whole model leaves
-//     around each one (its own share added back), and the weights again; kept if better;
+//  3b. back-fitting: the widths of this and the previous round's RBFs by LM once more,
+//     against what the whole model leaves around each one (its own share added back), and the
+//     weights again; kept if the fitted error drops;
 //  4. the error is measured at every input point (truncated sums); k is chosen from the
 //     error-vs-count trajectory so that the count needed for the tolerance is not overshot by
 //     much (at most ~2% + 1 RBFs).

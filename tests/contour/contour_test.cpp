@@ -197,3 +197,16 @@ TEST(ContourScene, ReferenceVariantRendersAProceduralVolume) {
 
 }  // namespace
 }  // namespace fcv
+
+namespace fcv {
+namespace {
+
+// Every example scene of scenes/contour/ parses, loads its data and renders a non-empty image.
+TEST(ContourExampleScenes, RenderNonEmpty) {
+  const auto rendered = test::render_example_scenes("contour");
+  EXPECT_GE(rendered.size(), 3u);
+  for (const auto& [name, alpha] : rendered) EXPECT_GT(alpha, 40.0) << name;
+}
+
+}  // namespace
+}  // namespace fcv

@@ -38,7 +38,9 @@ TEST(Peers, VtkMappersRenderTheReferencesView) {
     EXPECT_GT(rec["error"]["ssim"].get<double>(), 0.6) << rec["variant"] << " " << rec["error"].dump();
   }
   const char* display = std::getenv("DISPLAY");
-  if (!(display && *display)) EXPECT_NE(r.output.find("xvfb-run"), std::string::npos) << r.output;
+  if (!(display && *display)) {
+    EXPECT_NE(r.output.find("xvfb-run"), std::string::npos) << r.output;
+  }
 }
 
 }  // namespace

@@ -94,6 +94,7 @@ TEST(RbfOctree, PointOutsideEveryRadiusReturnsTheBias) {
   OctreeSettings s;
   s.max_rbfs_per_cell = 1;
   s.min_reduction = 0;
+  s.max_depth = 3;
   const Octree octree(model, s);
   const Eigen::Vector3d far(35, 35, 35);
   EXPECT_EQ(octree.cells()[std::size_t(octree.leaf_of(far))].count, 0u);

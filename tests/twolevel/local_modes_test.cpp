@@ -1,5 +1,6 @@
 // Local modes of the two-level reference against analytic answers (issue: "Correctness tests").
 #include "core/sampling.h"
+#include "reference/twolevel/distance_field.h"
 #include "tests/twolevel/twolevel_test_util.h"
 
 #include <gtest/gtest.h>
@@ -199,6 +200,56 @@ TEST(TwoLevelLmip, FirstLocalMaximumAboveThreshold) {
   const auto high = make_caster({{"objects", json::array({{{"label", 1}, {"mode", "lmip"}, {"lmip_threshold", 0.8}}})}},
                                 volume, test::uniform_labels(volume->grid));
   EXPECT_NEAR(high.cast(ray).representatives.at(0).value, global.value, 1e-12);
+}
+
+}  // namespace
+}  // namespace fcv
+
+
+namespace fcv {
+namespace {
+
+// The distance field of the distance modulation equals the brute-force distance to the
+// nearest voxel of the object, anisotropic spacing included.
+TEST(TwoLevelModulation, DistanceFieldMatchesBruteForce) {
+  Grid grid;
+  grid.dims = {13, 9, 7};
+  grid.spacing = {1.0, 1.5, 2.5};
+  LabelVolume labels = test::make_labels(grid, [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d i = grid.centred_to_index(p);
+    const bool a = std::lround(i.x()) == 3 && std::lround(i.y()) == 2 && std::lround(i.z()) == 1;
+    const bool b = std::lround(i.x()) == 10 && std::lround(i.y()) >= 5 && std::lround(i.z()) == 5;
+    return std::uint16_t(a || b ? 4 : 1);
+  });
+  const Volume d = distance_to_label(labels, 4, 2);
+  for (int k = 0; k < 7; ++k)
+    for (int j = 0; j < 9; ++j)
+      for (int i = 0; i < 13; ++i) {
+        double best = INFINITY;
+        for (int kk = 0; kk < 7; ++kk)
+          for (int jj = 0; jj < 9; ++jj)
+            for (int ii = 0; ii < 13; ++ii)
+              if (labels.at(ii, jj, kk) == 4)
+                best = std::min(best, Eigen::Vector3d(i - ii, j - jj, k - kk).cwiseProduct(grid.spacing).norm());
+        ASSERT_NEAR(d.at(i, j, k), best, 1e-5) << i << "," << j << "," << k;
+      }
+}
+
+// A MIP object's representative opacity is multiplied by the modulation factor at its
+// maximum: a ramp of the distance to another object, opaque near it.
+TEST(TwoLevelModulation, DistanceModulatesMipOpacity) {
+  auto volume = make_volume({41, 9, 9}, [](const Eigen::Vector3d& p) { return 1.0 - 0.001 * std::abs(p.x()); });
+  LabelVolume labels = make_labels(volume->grid, [](const Eigen::Vector3d& p) { return std::uint16_t(p.x() > 15 ? 2 : 1); });
+  const json tf = {{"points", {{0, 1, 1, 1, 1}, {1, 1, 1, 1, 1}}}};
+  const auto caster = make_caster(
+      {{"objects", json::array({{{"label", 1}, {"mode", "mip"}, {"tf", tf},
+                                 {"modulate", {{"by", "distance"}, {"to", 2}, {"range", {0, 40}}}}}})}},
+      volume, std::move(labels));
+  // The maximum lies at x = 0 (a voxel centre); the nearest voxel centre of label 2 is at x = 16.
+  const Ray ray = ray_through({-30, 0.1, 0.2}, {1, 0, 0});
+  const Representative r = caster.cast(ray).representatives.at(0);
+  EXPECT_NEAR(ray.origin.x() + r.t_hit, 0.0, 1e-3);
+  EXPECT_NEAR(r.rgba[3], 1 - 16.0 / 40, 1e-3);
 }
 
 }  // namespace

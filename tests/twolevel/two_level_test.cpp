@@ -284,3 +284,16 @@ TEST(TwoLevelBadInput, AbsentLabelWarnsAndTheRestRenders) {
 
 }  // namespace
 }  // namespace fcv
+
+namespace fcv {
+namespace {
+
+// Every example scene of scenes/twolevel/ parses, loads its data and renders a non-empty image.
+TEST(TwoLevelExampleScenes, RenderNonEmpty) {
+  const auto rendered = test::render_example_scenes("twolevel");
+  EXPECT_GE(rendered.size(), 4u);
+  for (const auto& [name, alpha] : rendered) EXPECT_GT(alpha, 40.0) << name;
+}
+
+}  // namespace
+}  // namespace fcv

@@ -1,9 +1,12 @@
 // Volumes, label volumes and scenes built in code for the two-level and contour tests.
 #pragma once
+#include "core/registry.h"
 #include "reference/twolevel/ray_caster.h"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <filesystem>
 #include <functional>
 #include <memory>
 
@@ -57,5 +60,32 @@ inline TwoLevelRayCaster make_caster(const nlohmann::json& fields, std::shared_p
 }
 
 inline Ray ray_through(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) { return {origin, dir.normalized()}; }
+
+}  // namespace fcv::test
+
+
+namespace fcv::test {
+
+// The example scenes of scenes/<folder>/ (source tree), each rendered by the reference at a
+// small size: total alpha of each image, keyed by file name.
+inline std::vector<std::pair<std::string, double>> render_example_scenes(const std::string& folder, int size = 40) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(FCV_SOURCE_ROOT) / "scenes" / folder))
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& file : files) {
+    Scene scene = Scene::load(file);
+    scene.width = scene.height = size;
+    auto variant = VariantRegistry::find(scene.technique, "reference").create();
+    variant->prepare(scene, RenderSettings{2});
+    const RenderOutput r = variant->render();
+    double alpha = 0;
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) alpha += r.image.rgba(x, y)[3];
+    out.push_back({file.filename().string(), alpha});
+  }
+  return out;
+}
 
 }  // namespace fcv::test
