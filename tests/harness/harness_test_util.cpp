@@ -1,6 +1,7 @@
 #include "tests/harness/harness_test_util.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -9,7 +10,9 @@
 namespace fcv::test {
 
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::path(FCV_TEST_TMP) / "harness" / name;
+  // One folder per process: ctest runs each test in its own process, several at once, and a
+  // suite's SetUpTestSuite runs in every one of them.
+  const auto dir = std::filesystem::path(FCV_TEST_TMP) / "harness" / (name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

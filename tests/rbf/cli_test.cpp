@@ -5,6 +5,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -24,7 +25,8 @@ struct Outcome {
 };
 
 Outcome fcv(const std::string& args) {
-  const fs::path log = fs::path(FCV_TEST_TMP) / "rbf_cli.log";
+  // Per process: ctest runs these tests in parallel processes.
+  const fs::path log = fs::path(FCV_TEST_TMP) / ("rbf_cli-" + std::to_string(::getpid()) + ".log");
   const std::string command = std::string("\"") + FCV_EXE + "\" " + args + " > \"" + log.string() + "\" 2>&1";
   Outcome r;
   const int raw = std::system(command.c_str());
@@ -35,7 +37,7 @@ Outcome fcv(const std::string& args) {
 
 class EncodeCommand : public ::testing::Test {
  protected:
-  fs::path dir = fs::path(FCV_TEST_TMP) / "rbf_cli";
+  fs::path dir = fs::path(FCV_TEST_TMP) / ("rbf_cli-" + std::to_string(::getpid()));
   fs::path volume;
 
   void SetUp() override {
