@@ -1,6 +1,7 @@
 // JSON access (core/json_fields.h) and scene files (core/scene.h, CONTRACT.md "Scene files"):
 // syntax errors point at file:line:column, validation errors name the field.
 #include "core/error.h"
+#include "tests/common/input_error.h"
 #include "core/files.h"
 #include "core/json_fields.h"
 #include "core/scene.h"
@@ -15,17 +16,6 @@ using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 namespace {
-
-template <class F>
-std::string input_error(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
-}
 
 // A valid scene with one field replaced (or removed, for a null value).
 nlohmann::json scene_with(const std::string& key, const nlohmann::json& value) {

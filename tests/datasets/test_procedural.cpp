@@ -1,6 +1,7 @@
 // Procedural data sets (datasets/procedural.h, datasets/phantoms.h): the analytic answers are
 // right, the voxelized volumes agree with them, and parameters are parsed strictly.
 #include "core/error.h"
+#include "tests/common/input_error.h"
 #include "core/gradient.h"
 #include "core/sampling.h"
 #include "datasets/phantoms.h"
@@ -20,18 +21,6 @@ using ::testing::HasSubstr;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Message of the InputError thrown by f (fails the test if none is thrown).
-template <class F>
-std::string input_error(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
-}
 
 Eigen::Vector3d voxel_centre(const Grid& g, int i, int j, int k) { return g.index_to_centred(Eigen::Vector3d(i, j, k)); }
 

@@ -1,6 +1,7 @@
 // Readers and writers: bad input is an InputError naming the file and field or line; what is
 // written reads back identical, also through VTK's own reader.
 #include "core/error.h"
+#include "tests/common/input_error.h"
 #include "datasets/readers.h"
 #include "datasets/registry.h"
 
@@ -44,18 +45,6 @@ void write_file(const fs::path& path, const std::string& bytes) {
 std::string nhdr(const std::string& type, const std::string& sizes, const std::string& data_file, const std::string& extra = "") {
   return "NRRD0004\ntype: " + type + "\ndimension: 3\nsizes: " + sizes + "\nspacings: 1 1 1\nendian: little\nencoding: raw\n" + extra +
          "data file: " + data_file + "\n";
-}
-
-// The message of the InputError that `f` throws (fails the test if none).
-template <typename F>
-std::string input_error(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
 }
 
 TEST(NrrdReader, ReadsSizesSpacingOriginAndValues) {

@@ -1,6 +1,7 @@
 // The two levels: segments and representatives along a ray, the global modes, hidden objects,
 // clipping planes, determinism, and bad input (issue: "Correctness tests", "Bad input").
 #include "core/error.h"
+#include "tests/common/input_error.h"
 #include "core/registry.h"
 #include "tests/twolevel/twolevel_test_util.h"
 
@@ -208,15 +209,6 @@ TEST(TwoLevelDeterminism, SameImageWithOneAndTwoThreads) {
 }
 
 // ---- bad input --------------------------------------------------------------------------
-
-std::string input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 TEST(TwoLevelBadInput, UnknownModeNamesTheField) {
   const Scene s = test::inline_scene({{"objects", json::array({{{"label", 1}, {"mode", "sparkle"}}})}});
