@@ -18,7 +18,9 @@
 #include <vtkZLibDataCompressor.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <limits>
 
 namespace fcv {
@@ -67,6 +69,27 @@ TEST(NrrdReader, ReadsSizesSpacingOriginAndValues) {
   EXPECT_EQ(v.at(1, 2, 3), 2300 - 1000);
   EXPECT_EQ(v.range[0], -1000);
   EXPECT_EQ(v.range[1], 1300);
+}
+
+// gzip-encoded data (the file compressed by the system's gzip, as unu would write it): the
+// values come back, and a truncated stream is an error naming the file.
+TEST(NrrdReader, GzipEncodingAndTruncatedStream) {
+  const fs::path dir = temp_dir();
+  std::string raw;
+  for (int i = 0; i < 60; ++i) raw.push_back(char(i * 3));
+  write_file(dir / "g.raw", raw);
+  ASSERT_EQ(std::system(("gzip -n -c '" + (dir / "g.raw").string() + "' > '" + (dir / "g.raw.gz").string() + "'").c_str()), 0);
+  std::string header = nhdr("uint8", "3 4 5", "g.raw.gz");
+  header.replace(header.find("encoding: raw"), 13, "encoding: gzip");
+  write_file(dir / "g.nhdr", header);
+  const Data data = read_nrrd(dir / "g.nhdr");
+  const Volume& v = std::get<Volume>(data);
+  EXPECT_EQ(v.at(2, 3, 4), float((2 + 3 * 3 + 4 * 12) * 3));
+
+  std::ifstream in(dir / "g.raw.gz", std::ios::binary);
+  std::string gz((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  write_file(dir / "g.raw.gz", gz.substr(0, gz.size() / 2));
+  EXPECT_THAT(input_error([&] { read_nrrd(dir / "g.nhdr"); }), HasSubstr("g.nhdr"));
 }
 
 TEST(NrrdReader, BigEndianAndByteSkip) {
