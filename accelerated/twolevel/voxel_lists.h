@@ -16,7 +16,7 @@
 // behind the entry's end mark; the voxels kept are grouped by the style they are drawn in
 // (the object's, or the style of a clipped part). Nothing is re-sorted across entries.
 #pragma once
-#include "accelerated/twolevel/bound_scene.h"
+#include "reference/twolevel/bound_scene.h"
 
 #include <array>
 #include <cstdint>

@@ -2,7 +2,7 @@
 
 #include "core/parallel.h"
 #include "core/sampling.h"
-#include "reference/twolevel/distance_field.h"
+#include "reference/twolevel/bound_scene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -83,17 +83,16 @@ std::size_t index_of_first_local_maximum(const std::vector<double>& v, double th
 }  // namespace
 
 TwoLevelRayCaster::TwoLevelRayCaster(TwoLevelScene scene, std::shared_ptr<const Volume> volume, LabelVolume labels,
-                                     const std::string& file, int threads)
-    : scene_(std::move(scene)), volume_(std::move(volume)), labels_(std::move(labels)) {
-  if (scene_.needs_gradients()) gradients_ = compute_gradients(*volume_, scene_.gradient, threads);
-  summary_ = summarize(*volume_, labels_, gradients_.g.empty() ? 0.0 : double(gradients_.max_magnitude));
-  resolve_defaults(scene_, summary_, file);
-  if (gradients_.g.empty() && scene_.needs_gradients())  // objects made from the labels may need them
-    gradients_ = compute_gradients(*volume_, scene_.gradient, threads);
-  for (std::uint16_t target : scene_.distance_targets()) distances_[target] = distance_to_label(labels_, target, threads);
-  object_of_label_.assign(65536, -1);
-  for (std::size_t i = 0; i < scene_.object_count; ++i) object_of_label_[scene_.styles[i].label] = int(i);
-  voxel_length_ = volume_->grid.spacing.minCoeff();
+                                     const std::string& file, int threads) {
+  BoundScene b = bind_scene(std::move(scene), std::move(volume), std::move(labels), file, threads);
+  scene_ = std::move(b.scene);
+  volume_ = std::move(b.volume);
+  labels_ = std::move(b.labels);
+  gradients_ = std::move(b.gradients);
+  distances_ = std::move(b.distances);
+  summary_ = std::move(b.summary);
+  object_of_label_ = std::move(b.object_of_label);
+  voxel_length_ = b.voxel_length;
   step_ = scene_.step_voxels * voxel_length_;
 }
 

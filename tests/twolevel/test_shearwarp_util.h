@@ -13,7 +13,7 @@ namespace fcv::test {
 // A scene bound twice: to the reference ray caster and to the shear-warp lists.
 struct ShearWarpPair {
   std::unique_ptr<TwoLevelRayCaster> reference;
-  std::unique_ptr<shearwarp::BoundScene> bound;
+  std::unique_ptr<BoundScene> bound;
   std::unique_ptr<shearwarp::VoxelLists> lists;
 
   ShearWarpPair(const nlohmann::json& fields, std::shared_ptr<const Volume> volume, const LabelVolume& labels,
@@ -21,8 +21,8 @@ struct ShearWarpPair {
     const Scene scene = inline_scene(fields, default_mode == LocalMode::Contour ? "contour" : "twolevel");
     reference = std::make_unique<TwoLevelRayCaster>(parse_twolevel_scene(scene, default_mode), volume, labels,
                                                     scene.file.string(), threads);
-    bound = std::make_unique<shearwarp::BoundScene>(
-        shearwarp::bind_scene(parse_twolevel_scene(scene, default_mode), volume, labels, scene.file.string(), threads));
+    bound = std::make_unique<BoundScene>(
+        bind_scene(parse_twolevel_scene(scene, default_mode), volume, labels, scene.file.string(), threads));
     lists = std::make_unique<shearwarp::VoxelLists>(*bound, threads);
   }
   Image shear_warp(const Camera& camera, int threads = 0, shearwarp::ShearWarpOptions options = {},

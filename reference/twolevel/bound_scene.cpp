@@ -1,8 +1,8 @@
-#include "accelerated/twolevel/bound_scene.h"
+#include "reference/twolevel/bound_scene.h"
 
 #include "reference/twolevel/distance_field.h"
 
-namespace fcv::shearwarp {
+namespace fcv {
 
 BoundScene bind_scene(TwoLevelScene scene, std::shared_ptr<const Volume> volume, LabelVolume labels,
                       const std::string& file, int threads) {
@@ -45,4 +45,4 @@ double BoundScene::modulation(const ObjectStyle& style, int i, int j, int k) con
   return 1.0;
 }
 
-}  // namespace fcv::shearwarp
+}  // namespace fcv

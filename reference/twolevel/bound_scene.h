@@ -1,7 +1,7 @@
-// A two-level or contour scene bound to its data, as the shear-warp variants render it: the
-// parsed scene with its defaults resolved against the data (twolevel_scene.h), the gradients
-// and distance fields the modes need, and the per-voxel quantities the voxel lists are made
-// from. The same steps as the reference ray caster's constructor, so both read a scene alike.
+// A two-level or contour scene bound to its data: the parsed scene with its defaults resolved
+// against the data (twolevel_scene.h), the gradients and distance fields the modes need, and
+// per-voxel queries. The reference ray caster and the shear-warp variants both bind a scene
+// with bind_scene(), so they read a scene alike.
 #pragma once
 #include "core/gradient.h"
 #include "core/volume.h"
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace fcv::shearwarp {
+namespace fcv {
 
 struct BoundScene {
   TwoLevelScene scene;
@@ -38,4 +38,4 @@ struct BoundScene {
 BoundScene bind_scene(TwoLevelScene scene, std::shared_ptr<const Volume> volume, LabelVolume labels,
                       const std::string& file, int threads);
 
-}  // namespace fcv::shearwarp
+}  // namespace fcv
