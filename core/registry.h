@@ -7,6 +7,8 @@
 #include "core/image.h"
 #include "core/scene.h"
 
+#include <nlohmann/json.hpp>
+
 #include <functional>
 #include <map>
 #include <memory>
@@ -24,6 +26,7 @@ struct RenderOutput {
   Image image;                                 // image techniques
   std::vector<double> field;                   // field techniques (RBF): values at the case's sample points
   std::map<std::string, double> counters;      // work done: voxels_processed, gaussians_evaluated, ...
+  nlohmann::json details;                      // optional structured extras for the record (e.g. an encoder's trajectory)
 };
 
 class Variant {

@@ -77,6 +77,7 @@ Scene Scene::parse(const nlohmann::json& j, const std::filesystem::path& file) {
     s.width = int(size[0]);
     s.height = int(size[1]);
   }
+  s.reference = f.string("reference", std::string("reference"));
   if (f.has("budget")) {
     const JsonFields b = f.child("budget");
     for (auto it = b.json().begin(); it != b.json().end(); ++it) b.number(it.key());  // every budget entry is a number

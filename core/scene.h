@@ -35,6 +35,7 @@ struct Scene {
   CameraSpec camera;
   int width = 512, height = 512;
   nlohmann::json budget = nlohmann::json::object();
+  std::string reference = "reference";  // the variant others are measured against ("input" for RBF encoding scenes)
 
   JsonFields fields() const { return JsonFields(json, file.string()); }
   std::filesystem::path base_dir() const { return file.has_parent_path() ? file.parent_path() : "."; }

@@ -1,4 +1,4 @@
-// fcv encode INPUT [--tolerance T] [--max-rbfs N] [--attribute NAME] [--max-error E] [--seed S]
+// fcv encode INPUT [--tolerance T] [--criterion rms|mean] [--max-rbfs N] [--attribute NAME] [--max-error E] [--seed S]
 //                  [--threads N] [--centres mean|max-error] [--basis gaussian|imq] --out MODEL.json
 // RBF-encodes a data set (CONTRACT.md "The command line", "RBF model files"; reference/rbf/encoder.h).
 // One progress line per round on stderr; a summary line on stdout. Exit 1 (a check failed) when
@@ -28,25 +28,25 @@ struct EncodeArgs {
   std::uint64_t seed = 1;
   int threads = 0;
   std::string centres = "max-error";
+  std::string criterion = "rms";
   std::string basis = "gaussian";
 };
 
 void run_encode(const EncodeArgs& a) {
   rbf::EncoderOptions opt;
   opt.tolerance = a.tolerance;
+  opt.criterion = rbf::parse_error_measure(a.criterion, "--criterion");
   if (a.max_error_given) opt.max_error = a.max_error;
   if (a.max_rbfs <= 0) fail_input("--max-rbfs", "expected at least 1 RBF, got " + std::to_string(a.max_rbfs));
   opt.max_rbfs = std::size_t(a.max_rbfs);
   opt.seed = a.seed;
   opt.threads = a.threads;
-  opt.centres = a.centres == "mean" ? rbf::CentrePlacement::WeightedMean : rbf::CentrePlacement::MaxError;
-  opt.basis = rbf::parse_basis(a.basis, "--basis");
-  // The IMQ reaches every point, so its least-squares columns cost points × RBFs each: fit on a sample.
-  if (opt.basis == rbf::Basis::InverseMultiquadric) opt.max_fit_points = 16384;
+  opt.centres = rbf::parse_centre_placement(a.centres, "--centres");
+  opt.set_basis(rbf::parse_basis(a.basis, "--basis"));
   opt.validate();  // bad options fail before the data set is read
   opt.progress = [](const rbf::RoundReport& r) {
-    std::fprintf(stderr, "encode: round %d: %zu RBFs, rms %.3f%%, max %.2f%%, %.1f s", r.round, r.rbfs,
-                 100 * r.error.rms_rel, 100 * r.error.max_rel, r.seconds);
+    std::fprintf(stderr, "encode: round %d: %zu RBFs, rms %.3f%%, mean %.3f%%, max %.2f%%, %.1f s", r.round, r.rbfs,
+                 100 * r.error.rms_rel, 100 * r.error.mean_rel, 100 * r.error.max_rel, r.seconds);
     if (r.added) std::fprintf(stderr, " (+%zu, LM rejected %zu, rcond %.1e%s)", r.added, r.lm_rejected, r.rcond,
                               r.ridge > 1e-12 ? ", ill-conditioned: ridge raised" : "");
     if (!r.lm_failure.empty()) std::fprintf(stderr, " [%s]", r.lm_failure.c_str());
@@ -59,10 +59,10 @@ void run_encode(const EncodeArgs& a) {
   rbf::write_model(a.out, result.model);
 
   const auto file_bytes = std::filesystem::file_size(a.out);
-  std::printf("%s: %zu points -> %zu RBFs (%s), rms %.3f%%, max %.2f%% of the range, %.2f s; "
+  std::printf("%s: %zu points -> %zu RBFs (%s), rms %.3f%%, mean %.3f%%, max %.2f%% of the range, %.2f s; "
               "model %zu B (float32; file %s) vs input %zu B (%.1f%%)\n",
               points.name.c_str(), points.size(), result.model.size(), result.stop_reason.c_str(),
-              100 * result.model.error.rms_rel, 100 * result.model.error.max_rel, result.seconds,
+              100 * result.model.error.rms_rel, 100 * result.model.error.mean_rel, 100 * result.model.error.max_rel, result.seconds,
               result.model.bytes(), human_bytes(double(file_bytes)).c_str(), points.source_bytes,
               points.source_bytes ? 100.0 * double(result.model.bytes()) / double(points.source_bytes) : 0.0);
   if (result.lm_rejected)
@@ -78,7 +78,9 @@ CommandRegistrar reg(50, [](CLI::App& app) {
   auto* c = app.add_subcommand("encode", "RBF-encode a data set into a model file (smallest model meeting the tolerance)");
   c->add_option("input", args->input, "a name from `fcv list datasets`, or a file")->required();
   c->add_option("--out", args->out, "model file to write (JSON, CONTRACT.md \"RBF model files\")")->required();
-  c->add_option("--tolerance", args->tolerance, "relative RMS error over the value range to reach (default 0.02)");
+  c->add_option("--tolerance", args->tolerance, "relative error over the value range to reach (default 0.02), of --criterion");
+  c->add_option("--criterion", args->criterion, "error the tolerance bounds: rms (default) or mean (mean |error|, the paper's measure)")
+      ->check(CLI::IsMember({"rms", "mean"}));
   c->add_option("--max-rbfs", args->max_rbfs, "most RBFs to use (default 2000)");
   c->add_option("--attribute", args->attribute, "mesh attribute to encode: NAME, NAME[c] or NAME[magnitude] (default: the first scalar point attribute)");
   c->add_option("--max-error", args->max_error, "also require the relative max error to be at most E");

@@ -16,7 +16,7 @@ namespace {
 
 struct RenderOptions {
   std::string scene;
-  std::string variant = "reference";
+  std::string variant;  // default: the scene's reference variant
   std::string out;
   std::string metrics;
   int repeat = 0;  // 0: time the one frame that is rendered anyway
@@ -29,14 +29,15 @@ Case single_case(const RenderOptions& o) {
   c.scene = Scene::load(o.scene);
   c.name = std::filesystem::path(o.scene).stem().string();
   c.budget = c.scene.budget;
-  const bool wants_error = !o.metrics.empty() && o.variant != "reference";
-  c.reference = wants_error ? "reference" : o.variant;
+  const bool wants_error = !o.metrics.empty() && o.variant != c.scene.reference;
+  c.reference = wants_error ? c.scene.reference : o.variant;
   c.variants = {c.reference};
   if (wants_error) c.variants.push_back(o.variant);
   return c;
 }
 
-void run_render(const RenderOptions& o) {
+void run_render(RenderOptions o) {
+  if (o.variant.empty()) o.variant = Scene::load(o.scene).reference;
   if (!o.out.empty()) {  // fail on a bad extension before the (possibly long) render
     const auto ext = std::filesystem::path(o.out).extension();
     if (ext != ".png" && ext != ".exr") fail_input(o.out, "--out: expected a .png or .exr file");
@@ -65,7 +66,7 @@ CommandRegistrar reg(40, [](CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   auto* c = app.add_subcommand("render", "render one scene with one variant");
   c->add_option("scene", o->scene, "scene file (JSON)")->required();
-  c->add_option("--variant", o->variant, "variant name (fcv list variants); default reference");
+  c->add_option("--variant", o->variant, "variant name (fcv list variants); default: the scene's reference (\"reference\", or its \"reference\" field)");
   c->add_option("--out", o->out, "output image, .png or .exr");
   c->add_option("--metrics", o->metrics, "write one result record (time, error against the reference) as JSON");
   c->add_option("--repeat", o->repeat, "timed frames after the first (default 0: the first frame's time)")

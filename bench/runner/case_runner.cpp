@@ -91,6 +91,8 @@ void write_images(const Case& c, const std::vector<Slot>& slots, const std::file
 CaseResult run_case(const Case& c, const CaseRunSettings& settings) {
   const CaseContext context = case_context(c);
   const RenderSettings rs{settings.threads};
+  CaseRunSettings case_settings = settings;
+  if (c.repeat) case_settings.repeat = std::min(case_settings.repeat, *c.repeat);
   std::vector<Slot> slots(c.variants.size());
   for (std::size_t i = 0; i < slots.size(); ++i) {
     slots[i].name = c.variants[i];
@@ -103,7 +105,7 @@ CaseResult run_case(const Case& c, const CaseRunSettings& settings) {
 
   std::vector<nlohmann::json> errors(slots.size());
   for (std::size_t i = 1; i < slots.size(); ++i) guarded(slots[i], [&] { errors[i] = error_between(reference.first, slots[i].first); });
-  time_rounds(slots, settings);
+  time_rounds(slots, case_settings);
   if (!settings.images_dir.empty()) write_images(c, slots, settings.images_dir);
 
   CaseResult result;
@@ -121,6 +123,7 @@ CaseResult run_case(const Case& c, const CaseRunSettings& settings) {
     m.error = errors[i];
     guarded(s, [&] { m.model_bytes = s.variant->model_bytes(); });
     m.counters = s.first.counters;
+    m.details = s.first.details;
     result.records.push_back(s.ok() ? measured_record(context, m) : failed_record(context, s.name, s.peer, s.failure));
     if (s.ok() && !s.first.image.pixels.empty()) result.images[s.name] = std::move(s.first.image);
   }

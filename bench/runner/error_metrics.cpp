@@ -10,7 +10,7 @@
 namespace fcv {
 
 const std::vector<std::string>& error_metric_names() {
-  static const std::vector<std::string> names = {"rmse", "psnr_db", "ssim", "max_abs", "rms_rel", "max_rel"};
+  static const std::vector<std::string> names = {"rmse", "psnr_db", "ssim", "max_abs", "rms_rel", "max_rel", "mean_rel"};
   return names;
 }
 
@@ -34,17 +34,19 @@ nlohmann::json field_error(const std::vector<double>& reference, const std::vect
   if (reference.size() != test.size())
     throw InputError("field error: the variant produced " + std::to_string(test.size()) + " values, the reference " +
                      std::to_string(reference.size()));
-  double lo = INFINITY, hi = -INFINITY, sum_sq = 0, max_abs = 0;
+  double lo = INFINITY, hi = -INFINITY, sum_sq = 0, sum_abs = 0, max_abs = 0;
   for (std::size_t i = 0; i < reference.size(); ++i) {
     lo = std::min(lo, reference[i]);
     hi = std::max(hi, reference[i]);
     const double d = std::abs(test[i] - reference[i]);
     sum_sq += d * d;
+    sum_abs += d;
     max_abs = std::max(max_abs, d);
   }
   const double rmse = reference.empty() ? 0 : std::sqrt(sum_sq / double(reference.size()));
   const double range = hi > lo ? hi - lo : 1.0;
-  return {{"rms_rel", rmse / range}, {"max_rel", max_abs / range}, {"rmse", rmse}, {"max_abs", max_abs}};
+  const double mean_abs = reference.empty() ? 0 : sum_abs / double(reference.size());
+  return {{"rms_rel", rmse / range}, {"max_rel", max_abs / range}, {"mean_rel", mean_abs / range}, {"rmse", rmse}, {"max_abs", max_abs}};
 }
 
 std::string format_number(double x) {

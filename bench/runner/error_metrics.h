@@ -1,8 +1,8 @@
 // Error of a variant's output against the reference's (CONTRACT.md "Result files"), as the
 // JSON object of a result record, and the error budget check.
 //  - images: rmse, psnr_db (999 for identical images), ssim, max_abs (core/metrics.h);
-//  - fields (RBF, RenderOutput::field): rms_rel and max_rel, relative to the value range of
-//    the reference field, plus rmse and max_abs in the field's units.
+//  - fields (RBF, RenderOutput::field): rms_rel, max_rel and mean_rel (mean |error|), relative
+//    to the value range of the reference field, plus rmse and max_abs in the field's units.
 #pragma once
 #include "core/registry.h"
 

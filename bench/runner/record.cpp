@@ -49,6 +49,7 @@ nlohmann::json measured_record(const CaseContext& c, const Measurement& m) {
   if (!violations.empty()) r["budget_violations"] = violations;
   r["model_bytes"] = m.model_bytes;
   r["counters"] = m.counters;
+  if (!m.details.is_null()) r["details"] = m.details;
   r["failed"] = false;
   return r;
 }

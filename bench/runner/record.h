@@ -32,6 +32,7 @@ struct Measurement {
   nlohmann::json error;                         // error_between(), null for the reference
   std::size_t model_bytes = 0;
   std::map<std::string, double> counters;
+  nlohmann::json details;                       // RenderOutput::details; written only when not null
 };
 
 // A measured record; within_budget from the error and the case's budget.

@@ -137,6 +137,7 @@ Case make_case(const std::string& name, const nlohmann::json& scene_json, const 
   check_budget(c, k.budget);
   k.scene.budget = k.budget;
   k.scene.json["budget"] = k.budget;
+  if (c.has("repeat")) k.repeat = int(c.integer("repeat", std::nullopt, 0, 100000));
   return k;
 }
 
@@ -155,12 +156,12 @@ Suite parse_suite(const nlohmann::json& j, const std::filesystem::path& file) {
   const auto cases = f.array("cases");
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const JsonFields& c = cases[i];
-    c.warn_unknown({"name", "scene", "override", "variants", "reference", "budget", "sweep", "description"});
+    c.warn_unknown({"name", "scene", "override", "variants", "reference", "budget", "sweep", "description", "repeat"});
     const std::string name = c.string("name");
     auto [scene_json, scene_file] = case_scene_source(c, file);
     if (c.has("override")) apply_override(scene_json, c.child("override").json());
     const std::string technique = JsonFields(scene_json, scene_file.string()).string("technique");
-    const std::string reference = c.string("reference", "reference");
+    const std::string reference = c.string("reference", JsonFields(scene_json, scene_file.string()).string("reference", std::string("reference")));
     const auto variants = case_variants(c, technique, reference);
     if (!c.has("sweep")) {
       s.cases.push_back(make_case(name, scene_json, scene_file, c, reference, variants));

@@ -27,6 +27,7 @@ struct Case {
   std::vector<std::string> variants;   // the reference first, then the others in suite order
   nlohmann::json budget = nlohmann::json::object();  // the case's, else the scene's
   std::optional<SweepPoint> sweep;
+  std::optional<int> repeat;           // caps the run's timed rounds for this case (0: the warm-up frame only)
 };
 
 struct Suite {

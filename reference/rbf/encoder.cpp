@@ -1,6 +1,7 @@
 #include "reference/rbf/encoder.h"
 
 #include "core/error.h"
+#include "core/json_fields.h"
 #include "core/parallel.h"
 #include "reference/rbf/least_squares.h"
 #include "reference/rbf/point_bins.h"
@@ -18,9 +19,43 @@ namespace fcv::rbf {
 
 const char* to_string(CentrePlacement c) { return c == CentrePlacement::WeightedMean ? "mean" : "max-error"; }
 
+CentrePlacement parse_centre_placement(const std::string& name, const std::string& where) {
+  if (name == "mean") return CentrePlacement::WeightedMean;
+  if (name == "max-error") return CentrePlacement::MaxError;
+  fail_input(where, "expected \"mean\" or \"max-error\", got \"" + name + "\"");
+}
+
+const char* to_string(ErrorMeasure m) { return m == ErrorMeasure::Mean ? "mean" : "rms"; }
+
+ErrorMeasure parse_error_measure(const std::string& name, const std::string& where) {
+  if (name == "rms") return ErrorMeasure::Rms;
+  if (name == "mean") return ErrorMeasure::Mean;
+  fail_input(where, "expected \"rms\" or \"mean\", got \"" + name + "\"");
+}
+
+double measured(const RelativeError& e, ErrorMeasure m) { return m == ErrorMeasure::Mean ? e.mean_rel : e.rms_rel; }
+
+void EncoderOptions::set_basis(Basis b) {
+  basis = b;
+  if (b == Basis::InverseMultiquadric) max_fit_points = std::min<std::size_t>(max_fit_points, 16384);
+}
+
+EncoderOptions encoder_options_from(const JsonFields& f) {
+  EncoderOptions o;
+  o.tolerance = f.number("tolerance", std::nullopt, 1e-9, 1.0);
+  o.criterion = parse_error_measure(f.choice("criterion", {"rms", "mean"}, "rms"), f.field("criterion"));
+  o.max_rbfs = std::size_t(f.integer("max_rbfs", long(o.max_rbfs), 1, 1000000));
+  if (f.has("max_error")) o.max_error = f.number("max_error", std::nullopt, 1e-9, 1e9);
+  o.centres = parse_centre_placement(f.choice("centres", {"mean", "max-error"}, "max-error"), f.field("centres"));
+  o.set_basis(parse_basis(f.choice("basis", {"gaussian", "imq"}, "gaussian"), f.field("basis")));
+  o.seed = std::uint64_t(f.integer("seed", 1, 0, std::numeric_limits<long>::max()));
+  return o;
+}
+
 void EncoderOptions::validate() const {
   if (!(tolerance > 0) || !std::isfinite(tolerance))
-    fail_input("--tolerance", "expected a relative RMS error > 0, got " + std::to_string(tolerance));
+    fail_input("--tolerance", std::string("expected a relative ") + (criterion == ErrorMeasure::Mean ? "mean" : "RMS") +
+                                  " error > 0, got " + std::to_string(tolerance));
   if (max_error && (!(*max_error > 0) || !std::isfinite(*max_error)))
     fail_input("--max-error", "expected a relative error > 0, got " + std::to_string(*max_error));
   if (max_rbfs == 0) fail_input("--max-rbfs", "expected at least 1 RBF, got 0");
@@ -227,7 +262,7 @@ std::size_t next_batch(const std::vector<RoundReport>& trajectory, const Encoder
       if (!(alpha > 0.05)) return 1e300;
       return double(m) * std::pow(e_now / target, 1.0 / alpha);
     };
-    double want = needed(before.error.rms_rel, now.error.rms_rel, opt.tolerance);
+    double want = needed(measured(before.error, opt.criterion), measured(now.error, opt.criterion), opt.tolerance);
     if (opt.max_error) want = std::max(want, needed(before.error.max_rel, now.error.max_rel, *opt.max_error));
     if (want < 1e18) batch = std::size_t(std::ceil(std::max(0.0, want - double(m))));
   }
@@ -236,14 +271,14 @@ std::size_t next_batch(const std::vector<RoundReport>& trajectory, const Encoder
 }
 
 bool meets(const RelativeError& e, const EncoderOptions& opt) {
-  return e.rms_rel <= opt.tolerance && (!opt.max_error || e.max_rel <= *opt.max_error);
+  return measured(e, opt.criterion) <= opt.tolerance && (!opt.max_error || e.max_rel <= *opt.max_error);
 }
 
 nlohmann::json trajectory_json(const std::vector<RoundReport>& trajectory) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& r : trajectory) {
     nlohmann::json row = {{"round", r.round},   {"rbfs", r.rbfs},       {"rms_rel", r.error.rms_rel},
-                          {"max_rel", r.error.max_rel}, {"seconds", r.seconds}, {"added", r.added},
+                          {"max_rel", r.error.max_rel}, {"mean_rel", r.error.mean_rel}, {"seconds", r.seconds}, {"added", r.added},
                           {"lm_rejected", r.lm_rejected}, {"rcond", r.rcond}, {"ridge", r.ridge}};
     if (!r.lm_failure.empty()) row["lm_failure"] = r.lm_failure;
     if (r.refined) row["refined"] = true;
@@ -418,6 +453,8 @@ EncodeResult encode(const ScalarPoints& input, const EncoderOptions& opt) {
   model.input.range = pts.range;
   model.extra["trajectory"] = trajectory_json(result.trajectory);
   nlohmann::json encoder = {{"tolerance", opt.tolerance},
+                            {"criterion", to_string(opt.criterion)},
+                            {"basis", to_string(opt.basis)},
                             {"max_rbfs", opt.max_rbfs},
                             {"seed", opt.seed},
                             {"centres", to_string(opt.centres)},

@@ -19,12 +19,14 @@
 //     error-vs-count trajectory so that the count needed for the tolerance is not overshot by
 //     much (at most ~2% + 1 RBFs).
 // The encoder stops at the first model whose full-sum error (Model::evaluate) meets the
-// tolerance, or at max_rbfs, or when 5 rounds in a row bring no improvement.
+// tolerance (on the relative RMS error by default, or on the mean |error| that the paper's
+// results quote: criterion "mean"), or at max_rbfs, or when 5 rounds in a row bring no improvement.
 // Results do not depend on the thread count or on the order of the input points (they are
 // sorted canonically first); the seed only picks the fit sample.
 #pragma once
 #include "reference/rbf/rbf_model.h"
 #include "reference/rbf/scalar_points.h"
+#include "core/json_fields.h"
 
 #include <cstdint>
 #include <functional>
@@ -36,6 +38,13 @@ namespace fcv::rbf {
 
 enum class CentrePlacement { WeightedMean, MaxError };
 const char* to_string(CentrePlacement c);  // "mean", "max-error"
+CentrePlacement parse_centre_placement(const std::string& name, const std::string& where);
+
+// The error measure the tolerance bounds: relative RMS (CONTRACT.md) or relative mean |error|.
+enum class ErrorMeasure { Rms, Mean };
+const char* to_string(ErrorMeasure m);  // "rms", "mean"
+ErrorMeasure parse_error_measure(const std::string& name, const std::string& where);
+double measured(const RelativeError& e, ErrorMeasure m);
 
 // One line of the error-vs-count trajectory: the model after a round (round 0: bias only).
 struct RoundReport {
@@ -52,7 +61,8 @@ struct RoundReport {
 };
 
 struct EncoderOptions {
-  double tolerance = 0.02;                 // relative RMS error over the value range
+  double tolerance = 0.02;                 // relative error over the value range, of `criterion`
+  ErrorMeasure criterion = ErrorMeasure::Rms;
   std::optional<double> max_error;         // optional relative max-error criterion
   std::size_t max_rbfs = 2000;
   std::uint64_t seed = 1;
@@ -64,7 +74,14 @@ struct EncoderOptions {
 
   // InputError naming the option: tolerance ≤ 0, max_rbfs 0, max_error ≤ 0, ...
   void validate() const;
+  // The basis and what it needs: the IMQ reaches every point, so its least-squares columns
+  // cost points × RBFs each and it fits on a 16384-point sample.
+  void set_basis(Basis b);
 };
+
+// Encoder options from a scene's or suite case's fields (scenes/rbf/README.md): "tolerance"
+// (required), "criterion", "max_rbfs", "max_error", "centres", "basis", "seed".
+EncoderOptions encoder_options_from(const JsonFields& f);
 
 struct EncodeResult {
   Model model;                     // input, error (full sums), extra["trajectory"], extra["encoder"]

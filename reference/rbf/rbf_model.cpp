@@ -88,14 +88,15 @@ void Model::validate(const std::string& where) const {
 RelativeError relative_error(const std::vector<double>& values, const std::vector<double>& predicted,
                              const std::array<double, 2>& range) {
   const double span = range[1] > range[0] ? range[1] - range[0] : 1.0;
-  double sum2 = 0, max_abs = 0;
+  double sum2 = 0, sum_abs = 0, max_abs = 0;
   for (std::size_t p = 0; p < values.size(); ++p) {
     const double e = values[p] - predicted[p];
     sum2 += e * e;
+    sum_abs += std::abs(e);
     max_abs = std::max(max_abs, std::abs(e));
   }
-  const double rms = values.empty() ? 0.0 : std::sqrt(sum2 / double(values.size()));
-  return {rms / span, max_abs / span};
+  const double n = values.empty() ? 1.0 : double(values.size());
+  return {std::sqrt(sum2 / n) / span, max_abs / span, sum_abs / n / span};
 }
 
 // ---- files (CONTRACT.md "RBF model files")
@@ -116,7 +117,7 @@ nlohmann::json to_json(const Model& model) {
         {"points", model.input.points},
         {"bounds", {vec3(model.input.bounds[0]), vec3(model.input.bounds[1])}},
         {"range", {model.input.range[0], model.input.range[1]}}}},
-      {"error", {{"rms_rel", model.error.rms_rel}, {"max_rel", model.error.max_rel}}},
+      {"error", {{"rms_rel", model.error.rms_rel}, {"max_rel", model.error.max_rel}, {"mean_rel", model.error.mean_rel}}},
   };
   for (const auto& [key, value] : model.extra.items())
     if (!j.contains(key)) j[key] = value;
@@ -187,6 +188,7 @@ Model model_from_json(const nlohmann::json& j, const std::string& file) {
     const JsonFields e = f.child("error");
     m.error.rms_rel = e.number("rms_rel", 0.0, 0.0);
     m.error.max_rel = e.number("max_rel", 0.0, 0.0);
+    m.error.mean_rel = e.number("mean_rel", 0.0, 0.0);
   }
   for (const auto& [key, value] : j.items())
     if (key != "basis" && key != "bias" && key != "centers" && key != "widths" && key != "weights" && key != "input" && key != "error")

@@ -54,6 +54,7 @@ struct InputInfo {
 struct RelativeError {
   double rms_rel = 0;
   double max_rel = 0;
+  double mean_rel = 0;  // mean |error|: the RBF paper's "mean error" (§7, "just under 2%")
 };
 
 struct Model {

@@ -3,6 +3,7 @@
 #include "bench/runner/error_metrics.h"
 #include "bench/runner/results_file.h"
 #include "bench/runner/runner.h"
+#include "core/error.h"
 #include "tests/harness/harness_test_util.h"
 
 #include <gtest/gtest.h>
@@ -114,6 +115,30 @@ TEST(Run, RepeatOptionOverridesTheSuite) {
   EXPECT_EQ(record_of(run(test_suite_json({"test-exact"}), o), "test-exact")["time_ms"]["runs"], 1);
   o.repeat = 0;  // the warm-up frame is the only run
   EXPECT_EQ(record_of(run(test_suite_json({"test-exact"}), o), "test-exact")["time_ms"]["runs"], 1);
+}
+
+TEST(Run, ACaseRepeatCapsTheTimedRounds) {
+  nlohmann::json suite = test_suite_json({"test-exact"});  // the suite asks for 3 rounds
+  EXPECT_EQ(record_of(run(suite), "test-exact")["time_ms"]["runs"], 3);
+  suite["cases"][0]["repeat"] = 0;  // e.g. an encoding case: the warm-up run alone
+  EXPECT_EQ(record_of(run(suite), "test-exact")["time_ms"]["runs"], 1);
+  suite["cases"][0]["repeat"] = 2;
+  RunOptions o;
+  o.repeat = 5;  // a cap, not a floor: the run's --repeat does not raise it
+  EXPECT_EQ(record_of(run(suite, o), "test-exact")["time_ms"]["runs"], 2);
+  suite["cases"][0]["repeat"] = -1;
+  EXPECT_THROW(parse_suite(suite, "s.json"), InputError);
+}
+
+TEST(Run, TheScenesReferenceFieldIsTheDefaultReference) {
+  nlohmann::json suite = test_suite_json({"test-noisy"});
+  suite["cases"][0].erase("reference");
+  suite["cases"][0]["scene"]["reference"] = "test-exact";
+  const Suite s = parse_suite(suite, "s.json");
+  EXPECT_EQ(s.cases[0].reference, "test-exact");
+  EXPECT_EQ(s.cases[0].variants.front(), "test-exact");
+  suite["cases"][0]["reference"] = "test-reference";  // the case's own choice wins
+  EXPECT_EQ(parse_suite(suite, "s.json").cases[0].reference, "test-reference");
 }
 
 TEST(Run, SweepRecordsCarryTheSweptValue) {

@@ -1,5 +1,6 @@
 // `fcv encode` end to end: exit statuses and the model file it writes.
 #include "core/files.h"
+#include "core/json_fields.h"
 #include "reference/rbf/rbf_model.h"
 #include "tests/rbf/synthetic.h"
 
@@ -100,6 +101,39 @@ TEST_F(EncodeCommand, BadUsageAndBadInputExitWithStatus2) {
   r = fcv("encode \"" + (dir / "missing.nhdr").string() + "\"" + out);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_FALSE(fs::exists(dir / "never.json"));
+}
+
+TEST_F(EncodeCommand, EncodingSceneMeasuresTheEncoderAgainstTheInput) {
+  // "mode": "encode" scenes: reference "input" (the data), variant "encoder"; the record's error
+  // is the model's error at the input points, its counters the encoder's.
+  const fs::path scene = dir / "encode.json";
+  write_text_atomically(scene, R"({ "technique": "rbf", "mode": "encode", "reference": "input",
+    "dataset": {"path": "blobs.nhdr"}, "tolerance": 0.01, "criterion": "mean" })");
+  const fs::path metrics = dir / "encode-metrics.json";
+  fs::remove(metrics);
+  const Outcome r = fcv("render \"" + scene.string() + "\" --variant encoder --metrics \"" + metrics.string() + "\"");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json rec = read_json_file(metrics);
+  EXPECT_EQ(rec["variant"], "encoder");
+  EXPECT_LE(rec["error"]["mean_rel"].get<double>(), 0.01);
+  EXPECT_GT(rec["error"]["mean_rel"].get<double>(), 0.0);
+  EXPECT_GE(rec["error"]["rms_rel"].get<double>(), rec["error"]["mean_rel"].get<double>());
+  EXPECT_EQ(rec["counters"]["input_points"].get<double>(), 4096);
+  EXPECT_EQ(rec["counters"]["tolerance_met"].get<double>(), 1);
+  const auto& trajectory = rec["details"]["trajectory"];
+  ASSERT_GE(trajectory.size(), 2u);
+  EXPECT_EQ(trajectory.back()["rbfs"].get<double>(), rec["counters"]["rbfs"].get<double>());
+  EXPECT_EQ(rec["model_bytes"].get<std::size_t>(), std::size_t(rec["counters"]["rbfs"].get<double>()) * 20 + 4);
+
+  // A rendering variant on an encoding scene, and the encoder on a rendering scene: clear errors.
+  Outcome bad = fcv("render \"" + scene.string() + "\" --variant octree-cpu");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_THAT(bad.output, HasSubstr("mode"));
+  const fs::path slices = dir / "slices.json";
+  write_text_atomically(slices, R"({ "technique": "rbf", "mode": "slices", "dataset": {"path": "blobs.nhdr"}, "tolerance": 0.01 })");
+  bad = fcv("render \"" + slices.string() + "\" --variant encoder");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_THAT(bad.output, HasSubstr("expected \"mode\": \"encode\""));
 }
 
 TEST_F(EncodeCommand, ToleranceNotReachedWithinMaxRbfsExitsWith1AndStillWritesTheModel) {

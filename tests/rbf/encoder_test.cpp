@@ -143,6 +143,53 @@ TEST(RbfEncoder, ToleranceHoldsWhenRecomputedFromTheSavedModel) {
   EXPECT_EQ(saved.extra["trajectory"].back()["rbfs"], saved.size());
 }
 
+TEST(RbfEncoder, MeanCriterionBoundsTheMeanErrorAndNeedsNoMoreRbfsThanRms) {
+  // A field with a sharp edge: most points are flat and well fitted, the error sits at the edge,
+  // so the mean |error| is well below the RMS and the paper's criterion is met sooner.
+  const auto pts = test::grid_points(16, 16, 16, 1.0, [](const Eigen::Vector3d& x) {
+    return (x - Eigen::Vector3d(7.5, 7.5, 7.5)).norm() < 5 ? 1.0 : 0.0;
+  });
+  EncoderOptions rms, mean;
+  rms.tolerance = mean.tolerance = 0.04;
+  mean.criterion = ErrorMeasure::Mean;
+  const EncodeResult by_rms = encode(pts, rms), by_mean = encode(pts, mean);
+  ASSERT_TRUE(by_rms.tolerance_met && by_mean.tolerance_met) << by_rms.stop_reason << " / " << by_mean.stop_reason;
+  // Independent mean |error| of the mean-criterion model.
+  double sum_abs = 0;
+  for (std::size_t p = 0; p < pts.size(); ++p) sum_abs += std::abs(by_mean.model.evaluate(pts.positions[p]) - pts.values[p]);
+  const double mean_rel = sum_abs / double(pts.size()) / (pts.range[1] - pts.range[0]);
+  EXPECT_LE(mean_rel, mean.tolerance);
+  EXPECT_NEAR(mean_rel, by_mean.model.error.mean_rel, 1e-9);
+  EXPECT_GT(by_mean.model.error.rms_rel, mean.tolerance);  // the RMS criterion would not have stopped there
+  EXPECT_LT(by_mean.model.size(), by_rms.model.size());
+  EXPECT_LE(by_rms.model.error.rms_rel, rms.tolerance);
+}
+
+TEST(RbfEncoder, OptionsFromSceneFieldsAreValidated) {
+  const nlohmann::json good = {{"tolerance", 0.01}, {"criterion", "mean"}, {"max_rbfs", 40},
+                               {"centres", "mean"}, {"basis", "imq"}, {"seed", 7}};
+  const EncoderOptions o = encoder_options_from(JsonFields(good, "s.json"));
+  EXPECT_EQ(o.tolerance, 0.01);
+  EXPECT_EQ(o.criterion, ErrorMeasure::Mean);
+  EXPECT_EQ(o.max_rbfs, 40u);
+  EXPECT_EQ(o.centres, CentrePlacement::WeightedMean);
+  EXPECT_EQ(o.basis, Basis::InverseMultiquadric);
+  EXPECT_LE(o.max_fit_points, 16384u);  // set_basis: the IMQ fits on a sample
+  EXPECT_EQ(o.seed, 7u);
+  auto error_of = [](const nlohmann::json& j) {
+    try {
+      encoder_options_from(JsonFields(j, "s.json"));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error_of({{"criterion", "mean"}}), HasSubstr("tolerance"));
+  EXPECT_THAT(error_of({{"tolerance", 0.01}, {"criterion", "median"}}), HasSubstr("s.json: criterion"));
+  EXPECT_THAT(error_of({{"tolerance", -1}}), HasSubstr("s.json: tolerance"));
+  EXPECT_THAT(error_of({{"tolerance", 0.01}, {"max_rbfs", 0}}), HasSubstr("s.json: max_rbfs"));
+}
+
 TEST(RbfEncoder, LargerToleranceGivesFewerRbfs) {
   const auto pts = smooth_points();
   std::size_t previous = 0;
