@@ -13,8 +13,12 @@ Writes
   DIR/charts/stability-<sweep>.png|svg
                                     error and time against the swept parameter, the point
                                     where the error leaves the budget marked
-  DIR/tables/<technique>.tex, stability.tex, benchmarks.tex
-                                    the same tables for LaTeX (booktabs)
+  DIR/charts/rbf-encoding-trajectories.png|svg
+                                    RBF encoders' error against RBF count round by round
+                                    (cases with "mode": "encode"), the paper's counts marked;
+                                    encoding sweeps draw RBFs/error/time against the value
+  DIR/tables/<technique>.tex, rbf-reconstruction.tex, rbf-encoding.tex, stability.tex,
+  benchmarks.tex                    the same tables for LaTeX (booktabs)
 
 `fcv report` runs this script; see reports/README.md. Exit status: 0 done, 2 bad input,
 3 matplotlib missing.
@@ -329,6 +333,149 @@ def stability_chart(group, records, charts_dir, variant_style):
     return stem, field, breakdowns
 
 
+# ---------------------------------------------------------------- RBF encoding and reconstruction
+
+# RBF paper (VisSym 2004) §7: RBF counts at a mean error "just under 2%" of the value range.
+PAPER_RBFS = {"neghip": 812, "bluntfin": 695}
+# ... and frame rates on its 2003 GPU (400² viewport): neghip 32 slices, blunt fin 64 slices.
+PAPER_FPS = {"neghip": 2.6, "bluntfin": 3.7}
+
+
+def is_encoding(r):
+    return (r.get("params") or {}).get("mode") == "encode"
+
+
+def encoder_settings(r):
+    p = r.get("params") or {}
+    return "%s ≤ %g" % (p.get("criterion", "rms"), p.get("tolerance", float("nan")))
+
+
+ENCODING_HEADER = ["Data set", "Case", "Input points", "Criterion", "RBFs", "Paper's RBFs", "Mean error",
+                   "RMS error", "Max error", "Encoding time (s)", "Model bytes", "Input bytes", "Model / input"]
+
+
+def encoding_rows(records):
+    rows = []
+    for r in records:
+        if r.get("error") is None and not r.get("failed"):
+            continue  # the input itself (the reference of encoding cases)
+        c = r.get("counters") or {}
+        e = r.get("error") or {}
+        pct = lambda k: "%.2f%%" % (100 * e[k]) if k in e else "–"
+        t = median_ms(r)
+        inb = c.get("input_bytes")
+        mb = r.get("model_bytes")
+        paper = PAPER_RBFS.get(r.get("dataset"))
+        rows.append([r.get("dataset", "–"), r["case"], fmt_count(c.get("input_points")), encoder_settings(r),
+                     "failed" if r.get("failed") else fmt_count(c.get("rbfs")), fmt_count(paper) if paper else "–",
+                     pct("mean_rel"), pct("rms_rel"), pct("max_rel"), "%.1f" % (t / 1000) if t else "–",
+                     fmt_bytes(mb), fmt_bytes(inb), "%.1f%%" % (100.0 * mb / inb) if mb and inb else "–"])
+    return rows
+
+
+def trajectory_chart(records, charts_dir):
+    """The encoders' error-vs-RBF-count trajectories (one line per case), the paper's counts marked."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    drawn = 0
+    for i, r in enumerate(records):
+        traj = ((r.get("details") or {}).get("trajectory")) or []
+        traj = [t for t in traj if t.get("rbfs", 0) > 0]
+        if not traj:
+            continue
+        colour = colours[i % len(colours)]
+        xs = [t["rbfs"] for t in traj]
+        ax.plot(xs, [t.get("mean_rel") for t in traj], color=colour, marker="o", markersize=3, linewidth=1.2,
+                label="%s: mean" % r["case"])
+        ax.plot(xs, [t.get("rms_rel") for t in traj], color=colour, linestyle="--", linewidth=1,
+                label="%s: RMS" % r["case"])
+        paper = PAPER_RBFS.get(r.get("dataset"))
+        if paper:
+            ax.scatter([paper], [0.0195], marker="*", s=120, color=colour, zorder=4,
+                       label="paper: %s, %d RBFs at ~2%% mean" % (r.get("dataset"), paper))
+        drawn += 1
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("RBFs (log scale)")
+    ax.set_ylabel("error relative to the value range (log scale)")
+    ax.set_title("RBF encoding: error against model size, round by round")
+    ax.grid(True, which="both", alpha=0.3)
+    handles, labels = ax.get_legend_handles_labels()
+    unique = dict(zip(labels, handles))
+    ax.legend(unique.values(), unique.keys(), fontsize=7, loc="best")
+    save_chart(fig, charts_dir, "rbf-encoding-trajectories")
+    return "rbf-encoding-trajectories"
+
+
+def encoding_sweep_chart(group, records, charts_dir):
+    """RBFs, reached error and encoding time against the swept encoder parameter (e.g. the tolerance)."""
+    rs = sorted([r for r in records if r.get("error") is not None and not r.get("failed")],
+                key=lambda r: r["sweep"]["value"])
+    if not rs:
+        return None
+    field = rs[0]["sweep"]["field"]
+    xs = [r["sweep"]["value"] for r in rs]
+    fig, (ax_n, ax_t) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True)
+    ax_n.plot(xs, [(r.get("counters") or {}).get("rbfs") for r in rs], marker="o", color="tab:blue", label="RBFs")
+    ax_e = ax_n.twinx()
+    ax_e.plot(xs, [r["error"].get("rms_rel") for r in rs], marker="s", color="tab:red", linewidth=1,
+              linestyle="--", label="RMS error reached")
+    ax_e.plot(xs, [r["error"].get("mean_rel") for r in rs], marker="^", color="tab:orange", linewidth=1,
+              linestyle=":", label="mean error reached")
+    ax_t.plot(xs, [median_ms(r) / 1000 for r in rs], marker="o", color="tab:green", label="encoding time")
+    for ax in (ax_n, ax_e, ax_t):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+    ax_n.set_ylabel("RBFs (log)")
+    ax_e.set_ylabel("relative error (log)")
+    ax_t.set_ylabel("encoding time (s, log)")
+    ax_t.set_xlabel(field + " (log)")
+    ax_n.set_title("encoding sweep %s" % group)
+    h1, l1 = ax_n.get_legend_handles_labels()
+    h2, l2 = ax_e.get_legend_handles_labels()
+    ax_n.legend(h1 + h2, l1 + l2, fontsize=8, loc="best")
+    for ax in (ax_n, ax_t):
+        ax.grid(True, which="both", alpha=0.3)
+    stem = "stability-" + file_stem(group)
+    save_chart(fig, charts_dir, stem)
+    return stem
+
+
+RBF_RENDER_HEADER = ["Data set", "Case", "Variant", "RBFs", "Cells", "Max per cell", "Slices", "Viewport",
+                     "Frames/s", "Gaussians evaluated", "Fewer than full sum", "Gaussians/s", "Max error"]
+
+
+def rbf_render_rows(records):
+    """The RBF paper's results table (§7): octree size, evaluation counts and frame rates per case."""
+    refs = {r["case"]: r for r in records if r.get("error") is None and not r.get("failed")}
+    rows = []
+    for r in records:
+        if r.get("failed"):
+            continue
+        c = r.get("counters") or {}
+        ref = refs.get(r["case"]) or {}
+        rc = ref.get("counters") or {}
+        p = r.get("params") or {}
+        t = median_ms(r)
+        g = c.get("gaussians_evaluated")
+        full = rc.get("gaussians_evaluated")
+        mode = p.get("mode", "slices")
+        image = p.get("image") or []
+        e = r.get("error")
+        rows.append([r.get("dataset", "–"), r["case"], variant_label(r), fmt_count(rc.get("rbfs")),
+                     fmt_count(c.get("cells")), fmt_count(c.get("max_rbfs_per_cell")),
+                     str(p.get("slices", 32)) if mode == "slices" else mode,
+                     "%d×%d" % tuple(image[:2]) if len(image) >= 2 else "–",
+                     "%.1f" % (1000.0 / t) if t else "–", fmt_count(g),
+                     "%.1f×" % (full / g) if g and full and e is not None else "–",
+                     "%.3g G" % (g / t / 1e6) if g and t else "–",
+                     "(reference)" if e is None else "%.2g" % e.get("max_rel", float("nan"))])
+    return rows
+
+
 # ---------------------------------------------------------------- Google Benchmark
 
 def benchmark_rows(doc):
@@ -371,8 +518,10 @@ def main():
     os.makedirs(tables_dir, exist_ok=True)
     style = variant_styles()
     records = doc["records"]
-    plain = [r for r in records if "sweep" not in r]
-    swept = [r for r in records if "sweep" in r]
+    encoding = [r for r in records if is_encoding(r) and "sweep" not in r]
+    encoding_swept = [r for r in records if is_encoding(r) and "sweep" in r]
+    plain = [r for r in records if "sweep" not in r and not is_encoding(r)]
+    swept = [r for r in records if "sweep" in r and not is_encoding(r)]
 
     machine = doc.get("machine", {})
     md = ["# fcv results: suite `%s`\n" % doc.get("suite", "?"),
@@ -406,6 +555,43 @@ def main():
                                      charts_dir, style)
             md.append("![%s on %s: speed against error](charts/%s.png)\n" % (technique, dataset, stem))
             md.append("[SVG](charts/%s.svg)\n" % stem)
+        if technique == "rbf":
+            rows = rbf_render_rows(rs)
+            md.append("### RBF reconstruction in the style of the RBF paper's results table\n")
+            md.append("Frames/s = 1000 / time per frame; Gaussians/s counts every RBF term evaluated (octree cells' "
+                      "lists, or all RBFs for the full sum); max error relative to the reference field's range. "
+                      "The paper reached %s frames/s on its 2003 GPU.\n" % ", ".join(
+                          "%s %g" % kv for kv in sorted(PAPER_FPS.items())))
+            md.append(markdown_table(RBF_RENDER_HEADER, rows))
+            with open(os.path.join(tables_dir, "rbf-reconstruction.tex"), "w", encoding="utf-8") as f:
+                f.write(latex_table(RBF_RENDER_HEADER, rows, "RBF reconstruction: octree and frame rates"))
+
+    if encoding or encoding_swept:
+        md.append("## RBF encoding\n")
+        md.append("Time is the whole encoding (one run); errors are the model's full sum at every input point "
+                  "against the input, relative to its value range. The paper's counts are at a mean error "
+                  "\"just under 2%\" (§7).\n")
+        if encoding:
+            rows = encoding_rows(encoding)
+            md.append(markdown_table(ENCODING_HEADER, rows))
+            with open(os.path.join(tables_dir, "rbf-encoding.tex"), "w", encoding="utf-8") as f:
+                f.write(latex_table(ENCODING_HEADER, rows, "RBF encoding: model size, error and time"))
+            stem = trajectory_chart([r for r in encoding if r.get("error") is not None], charts_dir)
+            if stem:
+                md.append("![RBF encoding trajectories](charts/%s.png)\n" % stem)
+                md.append("[SVG](charts/%s.svg)\n" % stem)
+        groups = []
+        for r in encoding_swept:
+            if r["sweep"]["group"] not in groups:
+                groups.append(r["sweep"]["group"])
+        for group in groups:
+            rs = [r for r in encoding_swept if r["sweep"]["group"] == group]
+            md.append("### %s (%s, %d values)\n" % (group, rs[0].get("dataset", "?"), len({r["case"] for r in rs})))
+            md.append(markdown_table(ENCODING_HEADER, encoding_rows(sorted(rs, key=lambda r: r["sweep"]["value"]))))
+            stem = encoding_sweep_chart(group, rs, charts_dir)
+            if stem:
+                md.append("![encoding sweep %s](charts/%s.png)\n" % (group, stem))
+                md.append("[SVG](charts/%s.svg)\n" % stem)
 
     if swept:
         md.append("## Stability sweeps\n")
