@@ -60,8 +60,15 @@ struct Phantom {
 //           density 0.6) and a smaller sphere (label 3, density 0.3) — default;
 //   nested  a sphere (label 1, 0.3) containing a sphere (label 2, 0.6) containing an
 //           off-centre sphere (label 3, 1.0): every ray through the centre crosses 5 segments;
-//   thin    a flat disc about 1.2 voxels thick (label 1, 1.0) and a rod of the same thickness
-//           (label 2, 0.5) — the "thin objects one voxel wide" failure regime of TECHNIQUES.md §1.
+//   thin    a flat disc `thickness` voxels thick (default 1.2; label 1, 1.0) and a rod of the
+//           same thickness (label 2, 0.5) — the "thin objects one voxel wide" failure regime of
+//           TECHNIQUES.md §1;
+//   shell   a spherical shell of mid radius 0.7 h, `thickness` voxels thick (default 1; label 1,
+//           1.0; a hollow sphere painted over a full one: label 0, density 0 inside), and a
+//           plate of the same thickness inside it at z = 0.1 h (semi-axes 0.55 h; label 2, 0.5):
+//           rays cross shell, plate, shell. With point sampling a shell thinner than about
+//           sqrt(3) voxels has holes a ray can pass through (the sampled surface is not closed).
+// `thickness` (voxels, in [0.1, 16]) exists only for thin and shell.
 // `where` names the source in errors; `name` is "phantom-spheres" or "phantom-labels".
 Phantom phantom_from_params(const ProceduralParams& params, const std::string& name = "phantom-spheres",
                             const std::string& where = "");

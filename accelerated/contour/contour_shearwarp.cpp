@@ -13,11 +13,12 @@ class MipOrderedVariant : public Variant {
  public:
   void prepare(const Scene& scene, const RenderSettings& settings) override {
     TwoLevelScene parsed = parse_twolevel_scene(scene, LocalMode::Contour);
+    const int gradient_bits = scene_gradient_bits(scene);
     SceneData data = load_scene_data(scene);
     threads_ = settings.threads;
     bound_ = std::make_unique<BoundScene>(
         bind_scene(std::move(parsed), data.volume, std::move(data.labels), scene.file.string(), threads_));
-    lists_ = std::make_unique<MipOrderedLists>(*bound_, scene.file.string(), threads_);
+    lists_ = std::make_unique<MipOrderedLists>(*bound_, scene.file.string(), threads_, gradient_bits);
     renderer_ = std::make_unique<MipOrderedRenderer>(*bound_, *lists_);
     camera_.emplace(scene.camera, data.volume->grid.bounding_radius(), scene.width, scene.height);
     factorize(*camera_, data.volume->grid);

@@ -17,7 +17,8 @@ bool projects_by_mip(const ObjectStyle& s) {
 
 }  // namespace
 
-MipOrderedLists::MipOrderedLists(const BoundScene& b, const std::string& file, int threads) {
+MipOrderedLists::MipOrderedLists(const BoundScene& b, const std::string& file, int threads, int gradient_bits)
+    : code_(gradient_bits) {
   const TwoLevelScene& s = b.scene;
   int drawn = 0;
   for (std::size_t i = 0; i < s.styles.size(); ++i) {
@@ -49,7 +50,7 @@ MipOrderedLists::MipOrderedLists(const BoundScene& b, const std::string& file, i
         if (!(surfaceness * m > 0)) continue;  // g = 0: never stored
         Keyed kv;
         kv.style = std::uint16_t(style);
-        kv.normal = encode_direction(b.gradients.at(i, j, int(k)));
+        kv.normal = code_.encode(b.gradients.at(i, j, int(k)));
         kv.magnitude = float(magnitude);
         kv.v.index[0] = std::uint16_t(i);
         kv.v.index[1] = std::uint16_t(j);
@@ -82,7 +83,7 @@ Image MipOrderedRenderer::render(const Camera& camera, int threads, std::map<std
   const Eigen::Vector3d view = camera.view_dir();
   view_weights_.resize(b.scene.styles.size());
   for (std::size_t s = 0; s < b.scene.styles.size(); ++s)
-    if (b.scene.styles[s].mode == LocalMode::Contour) view_weights_[s].update(view, b.scene.styles[s].contour.exponent);
+    if (b.scene.styles[s].mode == LocalMode::Contour) view_weights_[s].update(view, b.scene.styles[s].contour.exponent, lists_->code());
   const VoxelDepth depth = voxel_depth(f, b.grid(), view, b.summary.bounding_radius);
   const AxisFrame a = f.frame;
   const std::size_t pixels = std::size_t(f.width) * std::size_t(f.height);

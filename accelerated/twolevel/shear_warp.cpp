@@ -39,15 +39,6 @@ constexpr int kCorrectionSteps = 4096;
 constexpr float kMinusInfinity = -std::numeric_limits<float>::infinity();
 
 
-const std::vector<Eigen::Vector3d>& decoded_directions() {
-  static const std::vector<Eigen::Vector3d> table = [] {
-    std::vector<Eigen::Vector3d> t(kCodeCount);
-    for (std::size_t c = 0; c < kCodeCount; ++c) t[c] = decode_direction(std::uint16_t(c));
-    return t;
-  }();
-  return table;
-}
-
 }  // namespace
 
 // ---- the factorization ------------------------------------------------------------------
@@ -209,7 +200,7 @@ void ShearWarpRenderer::flush(const Frame& frame, std::size_t pixel) {
       case kSurface:
         r.value = *style.iso;
         if (s[0] > 0) {
-          r.normal = decoded_directions()[std::size_t(s[1])];
+          r.normal = lists_->code().directions()[std::size_t(s[1])];
           r.rgba = surface_representative(style, r.normal, frame.view, scene_->scene.material, s[2]);
         }
         break;
@@ -232,7 +223,7 @@ void ShearWarpRenderer::flush(const Frame& frame, std::size_t pixel) {
       over.sum = Rgba(g.rgba[0], g.rgba[1], g.rgba[2], g.rgba[3]);
       if (!over.saturated()) over.add(r.rgba);
       for (int i = 0; i < 4; ++i) g.rgba[i] = float(over.sum[i]);
-      if (frame.terminate && g.rgba[3] >= frame.termination) opaque_[pixel] = 1;
+      if (frame.terminate && g.rgba[3] >= frame.termination) mark_opaque(pixel);
     } else if (r.intensity > g.best) {
       g.best = float(r.intensity);
       for (int i = 0; i < 4; ++i) g.rgba[i] = float(r.rgba[i]);
@@ -242,14 +233,36 @@ void ShearWarpRenderer::flush(const Frame& frame, std::size_t pixel) {
   local.style = -1;
 }
 
+void ShearWarpRenderer::mark_opaque(std::size_t pixel) {
+  if (opaque_[pixel]) return;
+  opaque_[pixel] = 1;
+  if (open_link_.empty()) return;
+  const std::size_t width = std::size_t(factorization_.width);
+  const std::size_t link = pixel + pixel / width;  // rows of width + 1 links
+  open_link_[link] = std::uint32_t(link + 1);
+}
+
+int ShearWarpRenderer::next_open(int row, int column) {
+  const std::size_t stride = std::size_t(factorization_.width) + 1;
+  const std::uint32_t first = std::uint32_t(std::size_t(row) * stride);
+  std::uint32_t at = first + std::uint32_t(column);
+  while (open_link_[at] != at) {  // path halving: every link walked skips one more pixel
+    const std::uint32_t next = open_link_[at];
+    open_link_[at] = open_link_[next];
+    at = next;
+  }
+  return int(at - first);
+}
+
 // The voxels of one style run of one entry whose base-plane row lies in [row_begin, row_end).
 template <class KernelTag, bool Perspective>
 std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListEntry& entry, const StyleRun& run,
-                                           int row_begin, int row_end) {
+                                           int row_begin, int row_end, std::size_t& visited) {
   constexpr int K = KernelTag::value;
   const Factorization& f = *frame.f;
   const Factorization::Slice& slice = f.slices[std::size_t(entry.depth)];
   const ListVoxel* voxels = lists_->list(f.frame.axis).voxels.data();
+  const std::uint32_t* keys = lists_->list(f.frame.axis).keys.data();
   const int width = f.width;
   auto base_row = [&](int row) {
     if constexpr (Perspective) return round_to_pixel(slice.scale * row + slice.row_offset);
@@ -273,6 +286,7 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
   const float* shade_highlight = shading_.highlight.data();
   const float* correction = opacity_correction_.data();
   const float* view_weight = view_weights_[std::size_t(style_id)].weight.data();
+  const Eigen::Vector3d* directions = lists_->code().directions().data();
   const bool terminate = frame.terminate;
   const float termination = frame.termination;
   const float object_opacity = float(style.opacity);
@@ -280,11 +294,30 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
   const float step_world = float(frame.step_world);
   const float lmip_threshold = K == kLmip ? float(*style.lmip_threshold) : float(style.contour.lmip_threshold);
   const bool depth_cue = style.contour.compositing == ContourCompositing::MipDepthCue;
+  const bool skip_runs = terminate && !open_link_.empty();
   std::size_t processed = 0;
+  visited += std::size_t(last - first);
 
   for (const ListVoxel* v = first; v != last; ++v) {
     const std::size_t pixel = std::size_t(base_row(v->row)) * std::size_t(width) + std::size_t(base_column(v->column));
-    if (terminate && opaque_[pixel]) continue;
+    if (terminate && opaque_[pixel]) {
+      if (skip_runs) {
+        // Every voxel of this row up to the next open pixel falls on an opaque one: jump past
+        // them (the voxels of a row are sorted by column, base columns grow with the column).
+        const int open = next_open(base_row(v->row), base_column(v->column));
+        const std::uint32_t row = v->row;
+        auto behind = [&](std::uint32_t key) { return (key >> 16) == row && base_column(int(key & 0xffff)) < open; };
+        // Exponential search, in the keys, for the first voxel not behind: k[0, lo) are behind.
+        const std::uint32_t* k = keys + (v - voxels);
+        const std::size_t n = std::size_t(last - v);
+        std::size_t lo = 1, hi = 1;
+        while (hi < n && behind(k[hi])) lo = hi + 1, hi = std::min(n, 2 * hi);
+        const std::size_t stop = std::size_t(std::partition_point(k + lo, k + std::min(hi, n), behind) - k);
+        visited -= stop - 1;
+        v += stop - 1;
+      }
+      continue;
+    }
     LocalPixel& local = local_[pixel];
     if (local.style == style_id) {
       const int gap = ascending ? depth - local.last_depth : local.last_depth - depth;
@@ -319,7 +352,7 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
       s[1] += w * (v->sample[1] * k + h);
       s[2] += w * (v->sample[2] * k + h);
       s[3] += w;
-      if (terminate && s[3] * object_opacity >= termination) opaque_[pixel] = 1;
+      if (terminate && s[3] * object_opacity >= termination) mark_opaque(pixel);
     } else if constexpr (K == kMip) {
       if (v->value > s[0]) s[0] = v->value, s[1] = v->sample[0];
     } else if constexpr (K == kLmip) {
@@ -355,7 +388,7 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
     } else if constexpr (K == kContourBlend) {
       if (s[3] < 1.0f - 1e-7f) {
         const Rgba c = contour_blend_sample(style.contour, style.colour, v->sample[0], view_weight[v->normal],
-                                            v->sample[1], frame.length_voxels, decoded_directions()[v->normal],
+                                            v->sample[1], frame.length_voxels, directions[v->normal],
                                             frame.view, scene_->scene.material);
         const float w = 1.0f - s[3];
         for (int i = 0; i < 4; ++i) s[i] += w * float(c[i]);
@@ -371,7 +404,8 @@ template <int K>
 using KernelTag = std::integral_constant<int, K>;
 }
 
-void ShearWarpRenderer::project_band(const Frame& frame, int row_begin, int row_end, std::size_t& processed) {
+void ShearWarpRenderer::project_band(const Frame& frame, int row_begin, int row_end, std::size_t& processed,
+                                     std::size_t& visited) {
   const Factorization& f = *frame.f;
   const RenderList& list = lists_->list(f.frame.axis);
   const std::size_t n = list.entries.size();
@@ -379,8 +413,8 @@ void ShearWarpRenderer::project_band(const Frame& frame, int row_begin, int row_
     const RenderListEntry& entry = list.entries[f.ascending ? e : n - 1 - e];
     for (const StyleRun& run : entry.runs) {
       auto go = [&](auto tag) {
-        processed += f.perspective ? project_run<decltype(tag), true>(frame, entry, run, row_begin, row_end)
-                                   : project_run<decltype(tag), false>(frame, entry, run, row_begin, row_end);
+        processed += f.perspective ? project_run<decltype(tag), true>(frame, entry, run, row_begin, row_end, visited)
+                                   : project_run<decltype(tag), false>(frame, entry, run, row_begin, row_end, visited);
       };
       switch (kernel_of_style_[std::size_t(run.style)]) {
         case kHidden: go(KernelTag<kHidden>{}); break;
@@ -414,10 +448,10 @@ Image ShearWarpRenderer::render(const Camera& camera, int threads, std::map<std:
   frame.termination = float(options_.termination_opacity);
 
   // Tables recomputed when light, view or material change (thesis §2.4).
-  shading_.update(frame.view, b.scene.material);
+  shading_.update(frame.view, b.scene.material, lists_->code());
   for (std::size_t s = 0; s < b.scene.styles.size(); ++s)
     if (b.scene.styles[s].mode == LocalMode::Contour)
-      view_weights_[s].update(frame.view, b.scene.styles[s].contour.exponent);
+      view_weights_[s].update(frame.view, b.scene.styles[s].contour.exponent, lists_->code());
   if (opacity_correction_.empty() || correction_length_ != frame.length_voxels) {  // the step changes with the view
     correction_length_ = frame.length_voxels;
     opacity_correction_.resize(kCorrectionSteps + 2);
@@ -434,23 +468,30 @@ Image ShearWarpRenderer::render(const Camera& camera, int threads, std::map<std:
   local_.assign(pixels, LocalPixel{});
   global_.assign(pixels, GlobalPixel{});
   opaque_.assign(frame.terminate ? pixels : 0, 0);
+  open_link_.clear();
+  if (frame.terminate && options_.skip_opaque_runs) {  // every pixel open: linked to itself
+    open_link_.resize(std::size_t(f.width + 1) * std::size_t(f.height));
+    for (std::size_t i = 0; i < open_link_.size(); ++i) open_link_[i] = std::uint32_t(i);
+  }
   order_.assign(options_.record_order ? pixels : 0, {});
 
   // Bands of scanlines, each owned by one task: the image does not depend on the thread count.
   const int bands = std::max(1, std::min(f.height, 4 * resolve_threads(threads)));
-  std::vector<std::size_t> processed(std::size_t(bands), 0);
+  std::vector<std::size_t> processed(std::size_t(bands), 0), visited(std::size_t(bands), 0);
   parallel_for(0, std::size_t(bands), threads, [&](std::size_t band) {
     const int row_begin = int(band * std::size_t(f.height) / std::size_t(bands));
     const int row_end = int((band + 1) * std::size_t(f.height) / std::size_t(bands));
-    project_band(frame, row_begin, row_end, processed[band]);
+    project_band(frame, row_begin, row_end, processed[band], visited[band]);
   });
 
   Image image = warp(camera, threads);
   if (counters) {
-    std::size_t total = 0;
+    std::size_t total = 0, looked_at = 0;
     for (std::size_t n : processed) total += n;
+    for (std::size_t n : visited) looked_at += n;
     (*counters)["voxels_stored"] = double(lists_->stored());
     (*counters)["voxels_processed"] = double(total);
+    (*counters)["voxels_visited"] = double(looked_at);
     (*counters)["base_plane_pixels"] = double(pixels);
   }
   return image;

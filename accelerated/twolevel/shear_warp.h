@@ -15,7 +15,8 @@
 // pixel; the warp (bilinear, including the scale) gives the image.
 //
 // The representatives are made by the reference's per-mode math (representative.h); the
-// shading of voxels uses the 12-bit direction tables (gradient_code.h). Threads own bands of
+// shading of voxels uses the tables of the lists' quantized directions (gradient_code.h, 12 bits
+// by default). Threads own bands of
 // base-plane scanlines, so every pixel sees the same voxels in the same order for any thread
 // count: images do not depend on it.
 #pragma once
@@ -88,6 +89,12 @@ struct ShearWarpOptions {
   // Early ray termination (beyond the paper): a base-plane pixel whose opacity reaches this is
   // not updated any more. Above 1: off (every stored voxel is projected, as in the thesis).
   double termination_opacity = 2;
+  // With early ray termination: skip the voxels of a row that fall on a run of opaque
+  // base-plane pixels in one step, by links from every opaque pixel to the next pixel of its
+  // row that is not (Lacroute & Levoy §4.1, "opaque pixel links", with path compression),
+  // instead of testing every voxel's pixel. The same voxels are projected either way: the
+  // image is identical; only the voxels looked at (counter voxels_visited) differ.
+  bool skip_opaque_runs = true;
   // Records, per base-plane pixel, the styles of the representatives in flush order (tests).
   bool record_order = false;
 };
@@ -98,7 +105,8 @@ class ShearWarpRenderer {
   ShearWarpRenderer(const BoundScene& scene, const VoxelLists& lists, ShearWarpOptions options = {});
 
   // One frame: premultiplied RGBA over transparent black. Counters: voxels_stored,
-  // voxels_processed (voxels projected), base_plane_pixels.
+  // voxels_processed (voxels projected), voxels_visited (list entries read: processed, plus
+  // those found behind an opaque pixel), base_plane_pixels.
   Image render(const Camera& camera, int threads, std::map<std::string, double>* counters = nullptr);
 
   // After render(): the factorization used and, with record_order, each base-plane pixel's
@@ -119,10 +127,15 @@ class ShearWarpRenderer {
   struct Band;
   struct Frame;
 
-  void project_band(const Frame& frame, int row_begin, int row_end, std::size_t& processed);
+  void project_band(const Frame& frame, int row_begin, int row_end, std::size_t& processed, std::size_t& visited);
   template <class Kernel, bool Perspective>
   std::size_t project_run(const Frame& frame, const RenderListEntry& entry, const StyleRun& run, int row_begin,
-                          int row_end);
+                          int row_end, std::size_t& visited);
+  // Early ray termination: marks a base-plane pixel opaque (and links it to its right neighbour).
+  void mark_opaque(std::size_t pixel);
+  // The first column >= `column` of base-plane row `row` whose pixel is not opaque (the
+  // width when there is none), compressing the links walked.
+  int next_open(int row, int column);
   void flush(const Frame& frame, std::size_t pixel);
   void start(LocalPixel& local, int style, int kernel) const;
   Image warp(const Camera& camera, int threads) const;
@@ -139,6 +152,7 @@ class ShearWarpRenderer {
   std::vector<LocalPixel> local_;
   std::vector<GlobalPixel> global_;
   std::vector<unsigned char> opaque_;
+  std::vector<std::uint32_t> open_link_;  // per row, width + 1 entries: the next pixel that may be open
   std::vector<std::vector<int>> order_;
 };
 

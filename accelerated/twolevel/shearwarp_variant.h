@@ -17,6 +17,11 @@ struct SceneData {
 };
 SceneData load_scene_data(const Scene& scene);
 
+// The scene's gradient code size, `"shearwarp": {"gradient_bits": b}` (gradient_code.h; 12 when
+// absent). The reference ray caster ignores it (it shades with unquantized gradients).
+// InputError naming the file and field for anything but an even integer in [8, 16].
+int scene_gradient_bits(const Scene& scene);
+
 class ShearWarpVariant : public Variant {
  public:
   // `default_mode`: the local mode of objects that name none (dvr for twolevel, contour for contour).

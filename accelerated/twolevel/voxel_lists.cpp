@@ -41,15 +41,16 @@ std::uint16_t saturating(std::size_t n) { return std::uint16_t(std::min<std::siz
 
 }  // namespace
 
-VoxelLists::VoxelLists(const BoundScene& scene, int threads) : scene_(&scene) {
+VoxelLists::VoxelLists(const BoundScene& scene, int threads, int gradient_bits)
+    : scene_(&scene), code_(gradient_bits) {
   const Grid& g = scene.grid();
-  std::vector<std::uint16_t> normals(g.voxel_count(), kZeroGradient);
+  std::vector<std::uint16_t> normals(g.voxel_count(), code_.zero());
   if (!scene.gradients.g.empty())
     parallel_for(0, std::size_t(g.dims[2]), threads, [&](std::size_t k) {
       for (int j = 0; j < g.dims[1]; ++j)
         for (int i = 0; i < g.dims[0]; ++i) {
           const std::size_t v = g.index(i, j, int(k));
-          normals[v] = encode_direction(scene.gradients.g[v]);
+          normals[v] = code_.encode(scene.gradients.g[v]);
         }
     });
   parallel_for(0, 3, threads, [&](std::size_t axis) { build_axis(int(axis), normals); });
@@ -58,7 +59,9 @@ VoxelLists::VoxelLists(const BoundScene& scene, int threads) : scene_(&scene) {
 
 std::size_t VoxelLists::bytes() const {
   std::size_t n = 0;
-  for (const RenderList& l : lists_) n += l.voxels.size() * sizeof(ListVoxel) + l.entries.size() * sizeof(RenderListEntry);
+  for (const RenderList& l : lists_)
+    n += l.voxels.size() * sizeof(ListVoxel) + l.keys.size() * sizeof(std::uint32_t) +
+         l.entries.size() * sizeof(RenderListEntry);
   return n;
 }
 
@@ -106,6 +109,7 @@ void VoxelLists::build_axis(int axis, const std::vector<std::uint16_t>& normals)
         list.entries.push_back(std::move(e));
       }
       list.voxels.push_back(slice[n].second);
+      list.keys.push_back((std::uint32_t(slice[n].second.row) << 16) | slice[n].second.column);
       RenderListEntry& e = list.entries.back();
       e.end = e.end_mark = std::uint32_t(list.voxels.size());  // runs: apply_clipping
     }
@@ -135,6 +139,7 @@ void VoxelLists::partition_entry(RenderList& list, RenderListEntry& e) {
   for (std::size_t n = 0; n < keyed.size(); ++n) {
     const std::uint32_t at = e.begin + std::uint32_t(n);
     list.voxels[at] = keyed[n].second;
+    list.keys[at] = (std::uint32_t(keyed[n].second.row) << 16) | keyed[n].second.column;
     const int k = keyed[n].first;
     if (k == INT_MAX) {
       if (e.end_mark == e.end) e.end_mark = at;

@@ -16,6 +16,7 @@
 // behind the entry's end mark; the voxels kept are grouped by the style they are drawn in
 // (the object's, or the style of a clipped part). Nothing is re-sorted across entries.
 #pragma once
+#include "accelerated/twolevel/gradient_code.h"
 #include "reference/twolevel/bound_scene.h"
 
 #include <array>
@@ -71,13 +72,20 @@ struct RenderList {
   AxisFrame frame;
   int depth_count = 0;
   std::vector<ListVoxel> voxels;         // grouped by entry, in entry order
+  // (row << 16) | column of every voxel, in the same order: what early ray termination
+  // searches to pass over the voxels behind opaque pixels (8x less memory than the voxels).
+  std::vector<std::uint32_t> keys;
   std::vector<RenderListEntry> entries;  // by depth, then object
 };
 
 class VoxelLists {
  public:
-  // Built once per volume + segmentation + styles (untimed). `scene` must outlive the lists.
-  VoxelLists(const BoundScene& scene, int threads);
+  // Built once per volume + segmentation + styles (untimed), with gradient directions
+  // quantized to `gradient_bits` bits (gradient_code.h). `scene` must outlive the lists.
+  VoxelLists(const BoundScene& scene, int threads, int gradient_bits = kDefaultGradientBits);
+
+  // The quantization of the voxels' `normal` codes.
+  const DirectionCode& code() const { return code_; }
 
   const RenderList& list(int axis) const { return lists_[std::size_t(axis)]; }
   // Voxels stored per principal axis (each is stored three times).
@@ -98,6 +106,7 @@ class VoxelLists {
   void update_runs(int threads);
 
   const BoundScene* scene_;
+  DirectionCode code_;
   std::array<RenderList, 3> lists_;
 };
 

@@ -161,8 +161,11 @@ Phantom phantom_from_params(const ProceduralParams& params, const std::string& n
   ParamReader r(params, name, where);
   Phantom ph;
   const int n = int(r.integer("size", 64, kMinSize, kMaxSize));
-  ph.preset = r.choice("preset", "three", {"three", "nested", "thin"});
+  ph.preset = r.choice("preset", "three", {"three", "nested", "thin", "shell"});
   ph.supersampling = int(r.integer("aa", 1, 1, 8));
+  // Only the thin presets have a thickness (the others' canonical parameters stay as they were).
+  const bool thin = ph.preset == "thin" || ph.preset == "shell";
+  const double thickness = thin ? r.number("thickness", ph.preset == "thin" ? 1.2 : 1.0, 0.1, 16) : 0.0;
   ph.parameters = r.finish();
   ph.grid = cube_grid(n, 1.0);
   const double h = 0.5 * ph.grid.extent().minCoeff();  // half the shortest side
@@ -177,9 +180,15 @@ Phantom phantom_from_params(const ProceduralParams& params, const std::string& n
     shape({0, 0, 0}, {0.8, 0.8, 0.8}, 0.3, 1);
     shape({0, 0, 0}, {0.5, 0.5, 0.5}, 0.6, 2);
     shape({0.1, -0.05, 0.08}, {0.2, 0.2, 0.2}, 1.0, 3);
-  } else {  // thin: thickness 2 * 0.6 voxels, independent of the size
-    ph.shapes.push_back({Eigen::Vector3d(0, 0, -0.3 * h), Eigen::Vector3d(0.75 * h, 0.75 * h, 0.6), 1.0, 1});
-    ph.shapes.push_back({Eigen::Vector3d(0, 0.1 * h, 0.35 * h), Eigen::Vector3d(0.85 * h, 0.6, 0.6), 0.5, 2});
+  } else if (ph.preset == "thin") {  // thickness in voxels (default 1.2), independent of the size
+    const double t = 0.5 * thickness;
+    ph.shapes.push_back({Eigen::Vector3d(0, 0, -0.3 * h), Eigen::Vector3d(0.75 * h, 0.75 * h, t), 1.0, 1});
+    ph.shapes.push_back({Eigen::Vector3d(0, 0.1 * h, 0.35 * h), Eigen::Vector3d(0.85 * h, t, t), 0.5, 2});
+  } else {  // shell: a spherical shell and a plate inside it, both `thickness` voxels thick
+    const double t = 0.5 * thickness, radius = 0.7 * h;
+    ph.shapes.push_back({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d::Constant(radius + t), 1.0, 1});
+    ph.shapes.push_back({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d::Constant(radius - t), 0.0, 0});  // the hollow
+    ph.shapes.push_back({Eigen::Vector3d(0, 0, 0.1 * h), Eigen::Vector3d(0.55 * h, 0.55 * h, t), 0.5, 2});
   }
   return ph;
 }

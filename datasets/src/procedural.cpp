@@ -25,7 +25,7 @@ struct Generator {
 const Generator kGenerators[] = {
     {"phantom-spheres", "volume",
      "ellipsoid phantom, constant density per object (exact chords, surface distances, normals); "
-     "size=N, preset=three|nested|thin, aa=N supersampling"},
+     "size=N, preset=three|nested|thin|shell, aa=N supersampling, thickness=T voxels (thin: 1.2, shell: 1)"},
     {"phantom-labels", "labels",
      "labels of phantom-spheres (same parameters; label = object, 0 = background; aa=N: majority label)"},
     {"gaussian-blob", "volume", "amplitude*exp(-|x-c|^2/(2 sigma^2)); size, sigma, amplitude, cx, cy, cz (world units)"},

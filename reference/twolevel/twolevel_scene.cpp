@@ -206,7 +206,8 @@ std::vector<std::uint16_t> TwoLevelScene::distance_targets() const {
 TwoLevelScene parse_twolevel_scene(const Scene& scene, LocalMode default_mode) {
   const JsonFields f = scene.fields();
   f.warn_unknown({"technique", "dataset", "labels", "camera", "image", "budget", "objects", "global", "step",
-                  "gradient", "light", "xray_scale", "contour", "clip_planes", "description"});
+                  "gradient", "light", "xray_scale", "contour", "clip_planes", "description",
+                  "shearwarp"});  // "shearwarp": options of the shear-warp variants (accelerated/twolevel)
   if (scene.camera.projection == Projection::Orthographic && scene.camera.distance > 0 && scene.camera.distance < 1)
     f.child("camera").fail("distance", "an orthographic camera inside the volume sees nothing in front of it: "
                                        "expected a distance >= 1 (bounding radii) or 0 (automatic)");

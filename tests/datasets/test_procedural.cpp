@@ -198,7 +198,7 @@ TEST(PhantomGeometry, EllipsoidDistanceOnAxes) {
 // ---- voxelized phantoms
 
 TEST(PhantomVolume, VoxelValuesArePointSamplesOfTheDensity) {
-  for (const char* preset : {"three", "nested", "thin"}) {
+  for (const char* preset : {"three", "nested", "thin", "shell"}) {
     const Phantom ph = phantom_from_params({{"size", "32"}, {"preset", preset}});
     const Dataset d = make_procedural("phantom-spheres", {{"size", "32"}, {"preset", preset}}, "");
     const Dataset l = make_procedural("phantom-labels", {{"size", "32"}, {"preset", preset}}, "");
@@ -298,6 +298,40 @@ TEST(PhantomVolume, NestedShellsAndThinObjects) {
   EXPECT_EQ(nested.label_at({0.65 * nested.shapes[0].semi_axes.x(), 0, 0}), 1);
   const Phantom thin = phantom_from_params({{"preset", "thin"}, {"size", "128"}});
   for (const auto& s : thin.shapes) EXPECT_NEAR(s.semi_axes.minCoeff(), 0.6, 1e-12);  // 1.2 voxels thick
+  const Phantom thinner = phantom_from_params({{"preset", "thin"}, {"thickness", "0.8"}});
+  for (const auto& s : thinner.shapes) EXPECT_NEAR(s.semi_axes.minCoeff(), 0.4, 1e-12);
+}
+
+TEST(PhantomVolume, ShellIsHollowAndThicknessVoxelsThick) {
+  for (const char* t : {"1", "2.5"}) {
+    const double thickness = std::stod(t);
+    const Phantom ph = phantom_from_params({{"preset", "shell"}, {"size", "64"}, {"thickness", t}});
+    ASSERT_EQ(ph.shapes.size(), 3u);
+    const double h = 0.5 * ph.grid.extent().minCoeff(), r = 0.7 * h;
+    // Along any line through the centre the shell's two walls are `thickness` long each.
+    for (const Eigen::Vector3d& dir : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.3, -0.5, 0.8)}) {
+      const Eigen::Vector3d o = -100 * dir;
+      EXPECT_NEAR(chord_length(ph.shapes[0], o, dir) - chord_length(ph.shapes[1], o, dir), 2 * thickness, 1e-9);
+    }
+    EXPECT_EQ(ph.label_at({r, 0, 0}), 1);
+    EXPECT_EQ(ph.label_at({0, -r, 0}), 1);
+    EXPECT_EQ(ph.label_at({0, 0, 0}), 0);  // hollow
+    EXPECT_EQ(ph.density_at({0, 0, 0}), 0);
+    EXPECT_EQ(ph.label_at({0.2 * h, 0, 0.1 * h}), 2);  // the plate inside
+    EXPECT_EQ(ph.label_at({0.2 * h, 0, 0.1 * h + 0.5 * thickness + 0.05}), 0);
+    EXPECT_EQ(ph.label_at({r + 0.5 * thickness + 0.05, 0, 0}), 0);
+    // The voxelized shell: about its analytic volume in voxels (4 pi r^2 t for a thin shell).
+    const Dataset l = make_procedural("phantom-labels", {{"preset", "shell"}, {"size", "64"}, {"thickness", t}}, "");
+    std::map<int, std::size_t> counts;
+    for (auto [label, count] : l.label_volume()->histogram()) counts[label] = count;
+    const double shell = ph.shapes[0].volume() - ph.shapes[1].volume();
+    EXPECT_NEAR(double(counts[1]) / shell, 1.0, 0.05) << t;
+  }
+  // thickness belongs to the thin presets only.
+  EXPECT_THAT(input_error([] { phantom_from_params({{"preset", "three"}, {"thickness", "1"}}); }),
+              HasSubstr("unknown parameter 'thickness'"));
+  EXPECT_THAT(input_error([] { make_procedural("phantom-labels", {{"preset", "shell"}, {"thickness", "0"}}, ""); }),
+              HasSubstr("phantom-labels: thickness: expected a number in [0.1, 16], got 0"));
 }
 
 // ---- analytic fields

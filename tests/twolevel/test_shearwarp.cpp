@@ -259,5 +259,36 @@ TEST(ShearWarpTermination, SkipsVoxelsAndKeepsTheImage) {
   EXPECT_LE(compare_images(full, early).max_abs, 0.011);
 }
 
+// The opaque pixel links only change how the voxels behind opaque pixels are passed over: the
+// same voxels are projected, the image is bit for bit the same, fewer list entries are read;
+// for parallel and perspective views, and for 1 and 2 threads.
+TEST(ShearWarpTermination, OpaquePixelLinksKeepTheImageAndReadFewerVoxels) {
+  std::mt19937 rng(37);
+  auto volume = test::random_field({48, 48, 48}, rng);
+  const LabelVolume labels = test::random_labels(volume->grid, rng, 3);
+  const json tf = {{"points", {{0.0, 1, 1, 1, 0.0}, {0.2, 1, 0.8, 0.6, 0.6}, {1.0, 1, 1, 1, 1.0}}}};
+  const json objects = json::array({{{"label", 1}, {"mode", "dvr"}, {"tf", tf}}, {{"label", 2}, {"mode", "surface"}},
+                                    {{"label", 3}, {"mode", "dvr"}, {"tf", tf}, {"opacity", 0.7}}});
+  ShearWarpPair p({{"objects", objects}}, volume, labels);
+  for (Projection projection : {Projection::Orthographic, Projection::Perspective}) {
+    CameraSpec spec = test::random_view(rng, 25, projection);
+    spec.distance = 4;
+    const Camera camera(spec, volume->grid.bounding_radius(), kImage, kImage);
+    shearwarp::ShearWarpOptions plain, linked;
+    plain.termination_opacity = linked.termination_opacity = 0.95;
+    plain.skip_opaque_runs = false;
+    std::map<std::string, double> c_plain, c_linked, c_two;
+    const Image a = p.shear_warp(camera, 1, plain, &c_plain);
+    const Image b = p.shear_warp(camera, 1, linked, &c_linked);
+    EXPECT_TRUE(identical(a, b));
+    EXPECT_TRUE(identical(b, p.shear_warp(camera, 2, linked, &c_two)));
+    EXPECT_EQ(c_plain.at("voxels_processed"), c_linked.at("voxels_processed"));
+    EXPECT_EQ(c_linked.at("voxels_visited"), c_two.at("voxels_visited"));
+    EXPECT_EQ(c_plain.at("voxels_visited"), c_plain.at("voxels_stored"));
+    EXPECT_LT(c_linked.at("voxels_visited"), 0.8 * c_plain.at("voxels_visited"));
+    EXPECT_GE(c_linked.at("voxels_visited"), c_linked.at("voxels_processed"));
+  }
+}
+
 }  // namespace
 }  // namespace fcv

@@ -17,13 +17,14 @@ struct ShearWarpPair {
   std::unique_ptr<shearwarp::VoxelLists> lists;
 
   ShearWarpPair(const nlohmann::json& fields, std::shared_ptr<const Volume> volume, const LabelVolume& labels,
-                LocalMode default_mode = LocalMode::Dvr, int threads = 0) {
+                LocalMode default_mode = LocalMode::Dvr, int threads = 0,
+                int gradient_bits = shearwarp::kDefaultGradientBits) {
     const Scene scene = inline_scene(fields, default_mode == LocalMode::Contour ? "contour" : "twolevel");
     reference = std::make_unique<TwoLevelRayCaster>(parse_twolevel_scene(scene, default_mode), volume, labels,
                                                     scene.file.string(), threads);
     bound = std::make_unique<BoundScene>(
         bind_scene(parse_twolevel_scene(scene, default_mode), volume, labels, scene.file.string(), threads));
-    lists = std::make_unique<shearwarp::VoxelLists>(*bound, threads);
+    lists = std::make_unique<shearwarp::VoxelLists>(*bound, threads, gradient_bits);
   }
   Image shear_warp(const Camera& camera, int threads = 0, shearwarp::ShearWarpOptions options = {},
                    std::map<std::string, double>* counters = nullptr) const {
