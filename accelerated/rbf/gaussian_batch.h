@@ -1,47 +1,82 @@
-// The inner loop of the CPU octree variant: a batch of fragments against a run of a cell's RBFs,
+// The inner loop of the octree variants: a batch of fragments against a run of a cell's RBFs,
 // the per-fragment sum of Fig. 5 (seed paper §6.3) in float:
 //   acc[p] += Σ_j w_j · 2^(−a_j ‖x_p − μ_j‖²),   a_j = log2(e) / (2σ_j²)
-// (base-2 exponential as in the paper, with the correction factor folded into a_j). The batch
-// loop is innermost and branch-free so that the compiler vectorizes it across fragments (each
-// lane its own accumulator: no reassociation, no -ffast-math needed); 2^x is a polynomial that
-// vectorizes where std::exp2 would not.
+// (base-2 exponential as in the paper, with the correction factor folded into a_j). Positions
+// and centres are relative to the cell's origin (OctreeCell::origin), so that float keeps its
+// precision for the short distances inside a cell.
+//
+// The CPU loop works on GCC/Clang vector types of kBatch floats (one AVX-512 register; the
+// compiler splits them into narrower registers on narrower CPUs): each lane is one fragment with
+// its own accumulator, so no sum is reassociated and no -ffast-math is needed; the result does not
+// depend on the thread count. 2^x is the polynomial below, evaluated the same way in the OpenCL
+// kernels (octree_opencl.cpp gets the coefficients from kExp2Poly through -D options).
+//
+// Operations per Gaussian (one lane): 3 sub, 1 mul + 2 FMA (‖d‖²), 1 mul (·a), then 2^x:
+// 1 max (clamp), 1 add + 2 sub (rounding), 5 FMA (polynomial), 1 integer shift + add (2^n), 1 mul,
+// and 1 FMA (· w, accumulate): 25 flops counting an FMA as 2 (see bench/kernels/rbf_bench.cpp).
 #pragma once
 #include <bit>
-#include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace fcv::rbf {
 
 constexpr int kBatch = 16;  // fragments per batch: one AVX-512 register of floats
 
-// 2^x for x ≤ 0 (clamped below at −126, where the result is ~1e-38): 2^round(x) from the exponent
-// bits times 2^f, f ∈ [−½, ½], by its degree-7 Taylor polynomial (relative error < 3e-9 + float rounding).
-inline float exp2_nonpositive(float x) {
-  x = x < -126.0f ? -126.0f : x;
-  const float n = std::nearbyint(x);
-  const float f = x - n;
-  float p = 1.5252734e-5f;            // ln2^7 / 7!
-  p = p * f + 1.5403530e-4f;          // ln2^6 / 6!
-  p = p * f + 1.3333558e-3f;          // ln2^5 / 5!
-  p = p * f + 9.6181291e-3f;          // ln2^4 / 4!
-  p = p * f + 5.5504109e-2f;          // ln2^3 / 3!
-  p = p * f + 2.4022651e-1f;          // ln2^2 / 2!
-  p = p * f + 6.9314718e-1f;          // ln2
-  p = p * f + 1.0f;
-  const std::int32_t bits = (std::int32_t(n) + 127) << 23;
-  return p * std::bit_cast<float>(bits);
+// 2^f ≈ Σ kExp2Poly[k] f^k for f ∈ [−½, ½]: a degree-5 fit of relative error 1.6e-7 (2.4e-7 with float
+// rounding); 2^x = 2^f · 2^n for x = n + f, n the nearest integer.
+inline constexpr float kExp2Poly[6] = {1.0f, 6.931469440e-01f, 2.402211875e-01f, 5.550709367e-02f, 9.675553069e-03f,
+                                       1.327777747e-03f};
+// Rounding by adding 1.5 · 2^23: for |x| < 2^22 the sum's low mantissa bits are the nearest integer
+// (needs IEEE adds: neither -ffast-math nor -cl-fast-relaxed-math may reassociate (x + M) − M).
+inline constexpr float kRoundMagic = 12582912.0f;
+
+using Lanes = float __attribute__((vector_size(kBatch * sizeof(float))));
+using LaneBits = std::uint32_t __attribute__((vector_size(kBatch * sizeof(float))));
+
+// (Lanes are passed by reference and returned through out-parameters: no 64-byte vector crosses a
+// call by value, which GCC would warn about without AVX-512.)
+inline void load_lanes(const float* p, Lanes& v) { std::memcpy(&v, p, sizeof v); }
+inline void store_lanes(float* p, const Lanes& v) { std::memcpy(p, &v, sizeof v); }
+
+// y = 2^x for x ≤ 0, clamped below at −126 (where the result is ~1e-38). Lane-wise.
+inline void exp2_nonpositive(const Lanes& arg, Lanes& y) {
+  const Lanes x = arg < -126.0f ? Lanes{} - 126.0f : arg;
+  const Lanes t = x + kRoundMagic;
+  const Lanes f = x - (t - kRoundMagic);
+  Lanes p = f * kExp2Poly[5] + kExp2Poly[4];
+  p = p * f + kExp2Poly[3];
+  p = p * f + kExp2Poly[2];
+  p = p * f + kExp2Poly[1];
+  p = p * f + kExp2Poly[0];
+  // 2^n: the exponent field n + 127; bits(t) = bits(M) + n and bits(M) << 23 wraps to 0.
+  const LaneBits scale = (LaneBits(t) << 23) + (127u << 23);
+  y = p * Lanes(scale);
 }
 
-// acc[p] += Σ_{j < count} w[j] 2^(−a[j] |x_p − c_j|²) for the kBatch fragments (px, py, pz).
+// Scalar form of the same 2^x (tests and single points).
+inline float exp2_nonpositive(float x) {
+  Lanes v{}, y;
+  v[0] = x;
+  exp2_nonpositive(v, y);
+  return y[0];
+}
+
+// acc += Σ_{j < count} w[j] 2^(−a[j] |x − c_j|²) for the kBatch fragments of `xyz`
+// (x[kBatch], y[kBatch], z[kBatch], relative to the cell's origin, as the centres).
 inline void accumulate_gaussians(const float* cx, const float* cy, const float* cz, const float* a, const float* w,
-                                 unsigned count, const float* px, const float* py, const float* pz, float* acc) {
+                                 unsigned count, const float* xyz, float* acc) {
+  Lanes px, py, pz, sum, e;
+  load_lanes(xyz, px);
+  load_lanes(xyz + kBatch, py);
+  load_lanes(xyz + 2 * kBatch, pz);
+  load_lanes(acc, sum);
   for (unsigned j = 0; j < count; ++j) {
-    const float mx = cx[j], my = cy[j], mz = cz[j], aj = a[j], wj = w[j];
-    for (int p = 0; p < kBatch; ++p) {
-      const float dx = px[p] - mx, dy = py[p] - my, dz = pz[p] - mz;
-      acc[p] += wj * exp2_nonpositive(-aj * (dx * dx + dy * dy + dz * dz));
-    }
+    const Lanes dx = px - cx[j], dy = py - cy[j], dz = pz - cz[j];
+    exp2_nonpositive((dx * dx + dy * dy + dz * dz) * -a[j], e);
+    sum += w[j] * e;
   }
+  store_lanes(acc, sum);
 }
 
 }  // namespace fcv::rbf

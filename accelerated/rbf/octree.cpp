@@ -154,10 +154,11 @@ void Octree::make_leaf(int cell, std::vector<std::uint32_t> listed) {
     leaf.padded = (leaf.passes - 1) * largest + program_size(settings_.programs, last);
   }
   const double a_scale = std::numbers::log2e / 2.0;  // e^(−d²/2σ²) = 2^(−a d²), a = log2(e)/(2σ²)
+  leaf.origin = 0.5 * (leaf.lo + leaf.hi);
   for (std::uint32_t j = 0; j < leaf.padded; ++j) {
     const bool real = j < leaf.count;
     const std::uint32_t i = real ? listed[j] : 0;
-    const Eigen::Vector3d m = real ? model_->centers[i] : Eigen::Vector3d(0.5 * (leaf.lo + leaf.hi));
+    const Eigen::Vector3d m = real ? Eigen::Vector3d(model_->centers[i] - leaf.origin) : Eigen::Vector3d::Zero();
     rbfs_.cx.push_back(float(m.x()));
     rbfs_.cy.push_back(float(m.y()));
     rbfs_.cz.push_back(float(m.z()));

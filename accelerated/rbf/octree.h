@@ -13,7 +13,8 @@
 // store the error at each cell corner point ... interpolated by the graphics processor").
 //
 // Leaves' lists are stored contiguously as structure-of-arrays floats (the paper's two textures,
-// Fig. 2 and §6.2: centre, weight and a = log2(e)/(2σ²), so that a term is w · 2^(−a‖x−μ‖²)).
+// Fig. 2 and §6.2: centre, weight and a = log2(e)/(2σ²), so that a term is w · 2^(−a‖x−μ‖²)),
+// centres relative to the leaf's centre.
 // With fixed fragment-program sizes (§6.2, e.g. 20/40/60/80/100) a cell's list is cut into passes
 // of at most the largest size, the last pass padded with zero-weight RBFs up to the next size.
 #pragma once
@@ -33,6 +34,7 @@ namespace fcv::rbf {
 struct OctreeCell {
   Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
   Eigen::Vector3d split = Eigen::Vector3d::Zero();  // inner cells: the children's common corner
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // leaves: the box centre, origin of the float SoA centres
   int first_child = -1;            // inner cells: 8 consecutive cells, child index = x + 2y + 4z (bit set: high side)
   int depth = 0;
   // Leaves:
@@ -46,7 +48,8 @@ struct OctreeCell {
   bool leaf() const { return first_child < 0; }
 };
 
-// Structure-of-arrays RBF storage, leaves' lists one after another.
+// Structure-of-arrays RBF storage, leaves' lists one after another. Centres (cx, cy, cz) are
+// relative to their leaf's origin (an RBF listed in several leaves has one entry in each).
 struct RbfArrays {
   std::vector<float> cx, cy, cz, a, w;
   std::vector<std::uint32_t> index;  // model index (padding: UINT32_MAX)

@@ -6,29 +6,29 @@ namespace fcv::rbf {
 
 void OctreeCpu::prepare(const Scene& scene, const RenderSettings& settings) {
   threads_ = settings.threads;
-  model_ = load_scene_model(scene, threads_);
-  rbf_ = parse_rbf_scene(scene, *model_);
-  frame_.emplace(scene, *model_, rbf_);
-  octree_ = std::make_unique<Octree>(*model_, rbf_.octree);
+  scene_ = load_rbf_scene(scene, threads_);
+  octree_ = std::make_unique<Octree>(*scene_.model, scene_.rbf.octree);
 }
 
 RenderOutput OctreeCpu::render() {
   RenderOutput out;
   OctreeWork work;
-  out.field = evaluate_fragments(*octree_, *frame_, threads_, &work);
+  out.field = evaluate_fragments(*octree_, *scene_.frame, threads_, &work);
   std::size_t hits = 0;
-  out.image = compose_image(*frame_, rbf_, out.field, [&](int, int, const Eigen::Vector3d& x) { return octree_->gradient(x); },
-                            threads_, &hits);
-  out.counters["fragments"] = double(frame_->fragment_count());
-  out.counters["gaussians_evaluated"] = work.gaussians;  // isosurface gradients are counted in "gradients"
-  out.counters["gaussians_padding"] = work.padding;
-  out.counters["fragment_passes"] = work.passes;
-  out.counters["gradients"] = double(hits);
-  add_octree_counters(*octree_, out);
+  out.image = compose_image(*scene_.frame, scene_.rbf, out.field,
+                            [&](int, int, const Eigen::Vector3d& x) { return octree_->gradient(x); }, threads_, &hits);
+  add_octree_counters(*octree_, *scene_.frame, work, hits, out);
   return out;
 }
 
-void add_octree_counters(const Octree& octree, RenderOutput& out) {
+void add_octree_counters(const Octree& octree, const RenderFrame& frame, const OctreeWork& work, std::size_t gradients,
+                         RenderOutput& out) {
+  out.counters["fragments"] = double(frame.fragment_count());
+  out.counters["gaussians_evaluated"] = work.gaussians;
+  out.counters["gaussians_padding"] = work.padding;
+  out.counters["gaussian_lane_slots"] = work.lane_slots;
+  out.counters["fragment_passes"] = work.passes;
+  out.counters["gradients"] = double(gradients);
   out.counters["cells"] = double(octree.leaf_count());
   out.counters["max_rbfs_per_cell"] = double(octree.max_rbfs_per_cell());
   double listed = 0;

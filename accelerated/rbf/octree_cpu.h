@@ -7,7 +7,6 @@
 #include "reference/rbf/render_frame.h"
 
 #include <memory>
-#include <optional>
 
 namespace fcv::rbf {
 
@@ -19,13 +18,16 @@ class OctreeCpu : public Variant {
 
  private:
   int threads_ = 0;
-  std::shared_ptr<const Model> model_;
-  RbfScene rbf_;
-  std::optional<RenderFrame> frame_;
+  LoadedRbfScene scene_;
   std::unique_ptr<Octree> octree_;
 };
 
-// The counters every octree variant reports: "cells" (leaves), "max_rbfs_per_cell", "rbfs_listed".
-void add_octree_counters(const Octree& octree, RenderOutput& out);
+struct OctreeWork;
+// The counters every octree variant reports: "cells" (leaves), "max_rbfs_per_cell", "rbfs_listed",
+// "fragments", "gaussians_evaluated" (padding included; isosurface gradients are counted in
+// "gradients"), "gaussians_padding", "fragment_passes", "gaussian_lane_slots" (what the kBatch-wide
+// batches compute, idle lanes included) and "gradients".
+void add_octree_counters(const Octree& octree, const RenderFrame& frame, const OctreeWork& work, std::size_t gradients,
+                         RenderOutput& out);
 
 }  // namespace fcv::rbf

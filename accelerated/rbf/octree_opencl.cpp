@@ -1,17 +1,25 @@
 // Variants "octree-opencl" and "octree-opencl-half" of technique "rbf": the octree's cell-wise
 // reconstruction (octree_fragments.h) with the per-fragment sums of Fig. 5 in OpenCL kernels —
 // slice and cutting-plane fragments ("reconstruct") and the analytic gradient for isosurface
-// shading (§6.3, Eq. 4: "gradient"). Written for any OpenCL 2+ device; run on PoCL here.
+// shading (§6.3, Eq. 4: "gradient"). Portable OpenCL C for any OpenCL 2+ device; run on PoCL here.
 //
 // A work-item evaluates one batch of 16 fragments of one leaf as float16 vectors (explicit
-// vectors are what PoCL vectorizes well, TOOLCHAIN.md; on a GPU they are 16 independent lanes).
+// vectors are what PoCL vectorizes well, TOOLCHAIN.md; on a GPU they are 16 independent lanes),
+// work-groups of kLocal batches; every lane of a work-item reads the same RBF list, so there is no
+// divergence and no per-fragment cell lookup on the device (the host groups fragments by leaf).
+// 2^x is the polynomial of gaussian_batch.h (the same coefficients, passed as -D options) instead
+// of the built-in exp2: PoCL's exp2 costs ~3× more here, and the rounding trick needs IEEE adds,
+// so the program is built with -cl-mad-enable, not -cl-fast-relaxed-math.
 // Coordinates are local to the leaf's centre, so that the half variant, which stores centres and
 // fragment positions as half floats (vload_half: the paper's 16-bit registers, §7), keeps its
 // 11-bit mantissa for the short distances inside a cell; its arithmetic stays float where the
-// device has no cl_khr_fp16 (PoCL).
+// device has no cl_khr_fp16 (PoCL). The per-frame buffers (fragment batches, their leaves, the
+// results) are allocated host-visible once and re-used while large enough, filled and read
+// through maps (no copy on a CPU device).
 //
-// Without an OpenCL platform or device at run time the variant renders with octree-cpu and says
-// so once on stderr; its output then carries the counter "opencl_fallback" = 1.
+// Without an OpenCL platform or device at run time, or in a build without OpenCL
+// (FCV_WITH_OPENCL=OFF), the variants render with octree-cpu and say so once on stderr; their
+// output then carries the counter "opencl_fallback" = 1.
 #if FCV_RBF_OPENCL
 #include "accelerated/rbf/octree_cpu.h"
 #include "accelerated/rbf/octree_fragments.h"
@@ -21,12 +29,13 @@
 #define CL_HPP_ENABLE_EXCEPTIONS
 #include <CL/opencl.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iomanip>
 #include <iostream>
-#include <limits>
 #include <mutex>
-#include <optional>
+#include <sstream>
 
 namespace fcv::rbf {
 
@@ -43,21 +52,39 @@ typedef float store_t;
 #define LOAD1(i, p) (p)[i]
 #endif
 
-// One batch: 16 fragments of one leaf, the leaf's RBFs in passes of at most pass_size (Fig. 3),
-// the running sum in registers between passes. Terms w 2^(-a |x - mu|^2), a = log2(e) / (2 sigma^2).
-kernel void reconstruct(global const store_t* fx, global const store_t* fy, global const store_t* fz,
-                        global const int* batch_leaf, global const uint2* leaf_rbfs,
+// 2^x for x <= 0 (gaussian_batch.h: clamp at -126, round by adding 1.5 * 2^23, degree-5
+// polynomial, exponent bits; coefficients EXP2_C0..C5 and ROUND_MAGIC from the host). Needs IEEE
+// adds (no -cl-fast-relaxed-math, which would fold (x + M) - M).
+#define EXP2_BODY(x, T, UT, AS_T, AS_UT)                                      \
+  x = fmax(x, -126.0f);                                                      \
+  const T t = x + ROUND_MAGIC;                                               \
+  const T f = x - (t - ROUND_MAGIC);                                         \
+  T p = fma(f, (T)EXP2_C5, (T)EXP2_C4);                                      \
+  p = fma(p, f, (T)EXP2_C3);                                                 \
+  p = fma(p, f, (T)EXP2_C2);                                                 \
+  p = fma(p, f, (T)EXP2_C1);                                                 \
+  p = fma(p, f, (T)EXP2_C0);                                                 \
+  return p * AS_T((AS_UT(t) << 23) + (UT)(127u << 23));
+inline float16 exp2_16(float16 x) { EXP2_BODY(x, float16, uint16, as_float16, as_uint16) }
+inline float exp2_1(float x) { EXP2_BODY(x, float, uint, as_float, as_uint) }
+
+// One batch: 16 fragments of one leaf (x[16], y[16], z[16] relative to the leaf's origin), the
+// leaf's RBFs in passes of at most pass_size (Fig. 3), the running sum in registers between passes.
+// Terms w 2^(-a |x - mu|^2), a = log2(e) / (2 sigma^2) (Fig. 5).
+kernel void reconstruct(global const store_t* frag, global const int* batch_leaf, global const uint2* leaf_rbfs,
                         global const store_t* cx, global const store_t* cy, global const store_t* cz,
-                        global const float* a, global const float* w, uint pass_size, global float* out) {
+                        global const float* a, global const float* w, uint pass_size, uint batches,
+                        global float* out) {
   const size_t b = get_global_id(0);
-  const float16 px = LOAD16(b, fx), py = LOAD16(b, fy), pz = LOAD16(b, fz);
+  if (b >= batches) return;
+  const float16 px = LOAD16(3 * b, frag), py = LOAD16(3 * b + 1, frag), pz = LOAD16(3 * b + 2, frag);
   const uint2 r = leaf_rbfs[batch_leaf[b]];  // offset, padded count
   float16 acc = 0.0f;
   for (uint first = 0; first < r.y; first += pass_size) {
     const uint end = r.x + min(r.y, first + pass_size);
     for (uint j = r.x + first; j < end; ++j) {
       const float16 dx = px - LOAD1(j, cx), dy = py - LOAD1(j, cy), dz = pz - LOAD1(j, cz);
-      acc = mad((float16)w[j], exp2(-a[j] * mad(dx, dx, mad(dy, dy, dz * dz))), acc);
+      acc = fma((float16)w[j], exp2_16(fma(dx, dx, fma(dy, dy, dz * dz)) * -a[j]), acc);
     }
   }
   vstore16(acc, b, out);
@@ -73,7 +100,7 @@ kernel void gradient(global const float4* points, global const int* point_leaf, 
   float3 g = 0.0f;
   for (uint j = r.x; j < r.x + r.y; ++j) {
     const float3 d = x - (float3)(LOAD1(j, cx), LOAD1(j, cy), LOAD1(j, cz));
-    g -= (2.0f * M_LN2_F * a[j] * w[j] * exp2(-a[j] * dot(d, d))) * d;
+    g -= (2.0f * M_LN2_F * a[j] * w[j] * exp2_1(-a[j] * dot(d, d))) * d;
   }
   out[i] = (float4)(g, 0.0f);
 }
@@ -106,10 +133,8 @@ class OctreeOpenCl : public Variant {
 
   void prepare(const Scene& scene, const RenderSettings& settings) override {
     threads_ = settings.threads;
-    model_ = load_scene_model(scene, threads_);
-    rbf_ = parse_rbf_scene(scene, *model_);
-    frame_.emplace(scene, *model_, rbf_);
-    octree_ = std::make_unique<Octree>(*model_, rbf_.octree);
+    scene_ = load_rbf_scene(scene, threads_);
+    octree_ = std::make_unique<Octree>(*scene_.model, scene_.rbf.octree);
     try {
       std::vector<cl::Platform> platforms;
       cl::Platform::get(&platforms);
@@ -129,9 +154,13 @@ class OctreeOpenCl : public Variant {
       context_ = cl::Context(device_);
       queue_ = cl::CommandQueue(context_, device_, CL_QUEUE_PROFILING_ENABLE);
       program_ = cl::Program(context_, kKernels);
-      const std::string options = std::string("-cl-fast-relaxed-math") + (half_ ? " -DHALF_STORAGE" : "");
+      // -cl-mad-enable only: -cl-fast-relaxed-math would let the compiler fold the rounding of exp2_16.
+      std::ostringstream options;
+      options << "-cl-mad-enable" << std::setprecision(10) << std::showpoint << " -DROUND_MAGIC=" << kRoundMagic << "f";
+      for (int k = 0; k < 6; ++k) options << " -DEXP2_C" << k << "=" << kExp2Poly[k] << "f";
+      if (half_) options << " -DHALF_STORAGE";
       try {
-        program_.build(std::vector<cl::Device>{device_}, options.c_str());
+        program_.build(std::vector<cl::Device>{device_}, options.str().c_str());
       } catch (const cl::BuildError&) {
         throw std::runtime_error("OpenCL program build failed: " + program_.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device_));
       }
@@ -155,7 +184,7 @@ class OctreeOpenCl : public Variant {
       out.counters["opencl_fallback"] = 1;
       return out;
     }
-    const RenderFrame& frame = *frame_;
+    const RenderFrame& frame = *scene_.frame;
     const CellTraversal traversal(*octree_, frame);
     std::vector<FragmentBatches> tiles(traversal.tiles());
     std::vector<OctreeWork> tile_work(tiles.size());
@@ -163,70 +192,66 @@ class OctreeOpenCl : public Variant {
       tiles[t] = traversal.tile(t);
       tile_work[t] = traversal.work(tiles[t]);
     });
-    // The tiles' batches one after another: batch offsets per tile, then a parallel fill.
+    // The tiles' batches one after another in the (re-used) device buffers.
     std::vector<std::size_t> first_batch(tiles.size() + 1, 0);
     OctreeWork work;
     for (std::size_t t = 0; t < tiles.size(); ++t) {
       first_batch[t + 1] = first_batch[t] + tiles[t].size();
       work.add(tile_work[t]);
     }
-    const std::size_t batches = first_batch.back(), n = batches * kBatch;
-    std::vector<int> batch_leaf(batches);
-    std::vector<float> fx(n), fy(n), fz(n);
-    parallel_for(0, tiles.size(), threads_, [&](std::size_t t) {
-      const FragmentBatches& tile = tiles[t];
-      for (std::size_t b = 0; b < tile.size(); ++b) {
-        batch_leaf[first_batch[t] + b] = tile.leaf[b];
-        const Eigen::Vector3d& centre = leaf_centre_[std::size_t(tile.leaf[b])];
-        for (std::size_t p = 0; p < std::size_t(kBatch); ++p) {
-          const std::size_t i = (first_batch[t] + b) * kBatch + p;
-          const Eigen::Vector3d local = tile.position[b * kBatch + p] - centre;
-          fx[i] = float(local.x());
-          fy[i] = float(local.y());
-          fz[i] = float(local.z());
-        }
-      }
-    });
+    const std::size_t batches = first_batch.back();
     RenderOutput out;
     out.field.resize(frame.fragment_count());
     double kernel_ms = 0;
     if (batches > 0) {
-      cl::Buffer bx = store(fx), by = store(fy), bz = store(fz);
-      cl::Buffer leaves(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, batches * sizeof(int), batch_leaf.data());
-      cl::Buffer result(context_, CL_MEM_WRITE_ONLY, n * sizeof(float));
+      reserve(batches);
+      const std::size_t elem = half_ ? sizeof(std::uint16_t) : sizeof(float);
+      void* frag = queue_.enqueueMapBuffer(frag_, CL_TRUE, CL_MAP_WRITE_INVALIDATE_REGION, 0, batches * 3 * kBatch * elem);
+      int* leaf = static_cast<int*>(queue_.enqueueMapBuffer(leaf_, CL_TRUE, CL_MAP_WRITE_INVALIDATE_REGION, 0, batches * sizeof(int)));
+      parallel_for(0, tiles.size(), threads_, [&](std::size_t t) {
+        const FragmentBatches& tile = tiles[t];
+        std::copy(tile.leaf.begin(), tile.leaf.end(), leaf + first_batch[t]);
+        const std::size_t o = first_batch[t] * 3 * kBatch;
+        if (half_) {
+          std::uint16_t* h = static_cast<std::uint16_t*>(frag) + o;
+          for (std::size_t i = 0; i < tile.xyz.size(); ++i) h[i] = to_half(tile.xyz[i]);
+        } else {
+          std::copy(tile.xyz.begin(), tile.xyz.end(), static_cast<float*>(frag) + o);
+        }
+      });
+      queue_.enqueueUnmapMemObject(frag_, frag);
+      queue_.enqueueUnmapMemObject(leaf_, leaf);
       int arg = 0;
-      for (const cl::Buffer* b : {&bx, &by, &bz, &leaves, &leaf_rbfs_, &cx_, &cy_, &cz_, &a_, &w_}) reconstruct_.setArg(arg++, *b);
+      for (const cl::Buffer* b : {&frag_, &leaf_, &leaf_rbfs_, &cx_, &cy_, &cz_, &a_, &w_}) reconstruct_.setArg(arg++, *b);
       reconstruct_.setArg(arg++, cl_uint(std::min<std::uint32_t>(octree_->pass_size(), 1u << 30)));
-      reconstruct_.setArg(arg++, result);
+      reconstruct_.setArg(arg++, cl_uint(batches));
+      reconstruct_.setArg(arg++, out_);
       cl::Event done;
-      queue_.enqueueNDRangeKernel(reconstruct_, cl::NullRange, cl::NDRange(batches), cl::NullRange, nullptr, &done);
-      std::vector<float> values(n);
-      queue_.enqueueReadBuffer(result, CL_TRUE, 0, n * sizeof(float), values.data());
+      const std::size_t global = (batches + kLocal - 1) / kLocal * kLocal;
+      queue_.enqueueNDRangeKernel(reconstruct_, cl::NullRange, cl::NDRange(global), cl::NDRange(kLocal), nullptr, &done);
+      const float* values = static_cast<const float*>(
+          queue_.enqueueMapBuffer(out_, CL_TRUE, CL_MAP_READ, 0, batches * kBatch * sizeof(float)));
       kernel_ms += 1e-6 * double(done.getProfilingInfo<CL_PROFILING_COMMAND_END>() - done.getProfilingInfo<CL_PROFILING_COMMAND_START>());
-      const float bias = float(model_->bias);
       parallel_for(0, tiles.size(), threads_, [&](std::size_t t) {
         const FragmentBatches& tile = tiles[t];
         for (std::size_t b = 0; b < tile.size(); ++b)
-          for (std::size_t p = 0; p < std::size_t(tile.lanes[b]); ++p) {  // Fig. 5: "add bias and interpolated error"
-            const float v = values[(first_batch[t] + b) * kBatch + p];
-            out.field[tile.field_index[b * kBatch + p]] =
-                double(v + bias + float(octree_->corner_error(tile.leaf[b], tile.position[b * kBatch + p])));
+          for (int p = 0; p < tile.lanes[b]; ++p) {  // Fig. 5: "add bias and interpolated error"
+            const float v = values[(first_batch[t] + b) * kBatch + std::size_t(p)];
+            out.field[tile.field_index[b * kBatch + std::size_t(p)]] = double(v + traversal.offset(tile, b, p));
           }
       });
+      queue_.enqueueUnmapMemObject(out_, const_cast<float*>(values));
     }
     std::vector<Eigen::Vector3d> gradients;
-    if (rbf_.mode == RenderMode::Iso) kernel_ms += iso_gradients(out.field, gradients);
+    if (scene_.rbf.mode == RenderMode::Iso) kernel_ms += iso_gradients(out.field, gradients);
     std::size_t hits = 0;
-    out.image = compose_image(frame, rbf_, out.field,
+    out.image = compose_image(frame, scene_.rbf, out.field,
                               [&](int x, int y, const Eigen::Vector3d&) { return gradients[std::size_t(y) * std::size_t(frame.width()) + std::size_t(x)]; },
                               threads_, &hits);
-    out.counters["fragments"] = double(frame.fragment_count());
-    out.counters["gaussians_evaluated"] = work.gaussians;
-    out.counters["gaussians_padding"] = work.padding;
-    out.counters["fragment_passes"] = work.passes;
-    out.counters["gradients"] = double(hits);
+    add_octree_counters(*octree_, frame, work, hits, out);
     out.counters["kernel_ms"] = kernel_ms;
-    add_octree_counters(*octree_, out);
+    // Throughput of the reconstruct kernel: the Gaussians its batches compute (idle lanes included) per second.
+    if (kernel_ms > 0) out.counters["kernel_gaussians_per_s"] = work.lane_slots / (1e-3 * kernel_ms);
     return out;
   }
 
@@ -236,11 +261,10 @@ class OctreeOpenCl : public Variant {
   }
 
  private:
+  static constexpr std::size_t kLocal = 8;  // work-items (batches of 16 fragments) per work-group
   bool half_;
   int threads_ = 0;
-  std::shared_ptr<const Model> model_;
-  RbfScene rbf_;
-  std::optional<RenderFrame> frame_;
+  LoadedRbfScene scene_;
   std::unique_ptr<Octree> octree_;
   std::unique_ptr<OctreeCpu> fallback_;
   cl::Device device_;
@@ -249,42 +273,39 @@ class OctreeOpenCl : public Variant {
   cl::Program program_;
   cl::Kernel reconstruct_, gradient_;
   cl::Buffer leaf_rbfs_, cx_, cy_, cz_, a_, w_;
-  std::vector<Eigen::Vector3d> leaf_centre_;  // per cell (leaves only used)
+  cl::Buffer frag_, leaf_, out_;  // per-frame batches, re-used while large enough
+  std::size_t capacity_ = 0;      // batches the per-frame buffers hold
+
+  // Grows the per-frame buffers to hold `batches` (host-visible: mapped without a copy on a CPU device).
+  void reserve(std::size_t batches) {
+    if (batches <= capacity_) return;
+    capacity_ = std::max(batches, capacity_ + capacity_ / 2);
+    const std::size_t elem = half_ ? sizeof(std::uint16_t) : sizeof(float);
+    frag_ = cl::Buffer(context_, CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, capacity_ * 3 * kBatch * elem);
+    leaf_ = cl::Buffer(context_, CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, capacity_ * sizeof(int));
+    out_ = cl::Buffer(context_, CL_MEM_WRITE_ONLY | CL_MEM_ALLOC_HOST_PTR, capacity_ * kBatch * sizeof(float));
+  }
 
   // Floats as the variant stores them: float, or half bits.
   cl::Buffer store(const std::vector<float>& v) {
     if (v.empty()) return cl::Buffer(context_, CL_MEM_READ_ONLY, 16);
     if (!half_) return cl::Buffer(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(float), const_cast<float*>(v.data()));
     std::vector<std::uint16_t> h(v.size());
-    parallel_for(0, (v.size() + 4095) / 4096, threads_, [&](std::size_t c) {
-      for (std::size_t i = c * 4096; i < std::min(v.size(), (c + 1) * 4096); ++i) h[i] = to_half(v[i]);
-    });
+    for (std::size_t i = 0; i < v.size(); ++i) h[i] = to_half(v[i]);
     return cl::Buffer(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, h.size() * sizeof(std::uint16_t), h.data());
   }
 
-  // The leaves' lists, centres local to their leaf (§6.2: one texture set for all cells).
+  // The leaves' lists (§6.2: one texture set for all cells), centres relative to their leaf's origin.
   void upload_octree() {
     const auto& cells = octree_->cells();
     const RbfArrays& r = octree_->rbfs();
-    leaf_centre_.resize(cells.size());
     std::vector<cl_uint2> ranges(cells.size(), cl_uint2{{0, 0}});
-    std::vector<float> cx(r.size()), cy(r.size()), cz(r.size());
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      leaf_centre_[c] = 0.5 * (cells[c].lo + cells[c].hi);
-      if (!cells[c].leaf()) continue;
-      ranges[c] = cl_uint2{{cells[c].offset, cells[c].padded}};
-      for (std::uint32_t j = cells[c].offset; j < cells[c].offset + cells[c].padded; ++j) {
-        const bool real = r.index[j] != std::numeric_limits<std::uint32_t>::max();
-        const Eigen::Vector3d m = real ? model_->centers[r.index[j]] : leaf_centre_[c];
-        cx[j] = float(m.x() - leaf_centre_[c].x());
-        cy[j] = float(m.y() - leaf_centre_[c].y());
-        cz[j] = float(m.z() - leaf_centre_[c].z());
-      }
-    }
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      if (cells[c].leaf()) ranges[c] = cl_uint2{{cells[c].offset, cells[c].padded}};
     leaf_rbfs_ = cl::Buffer(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, ranges.size() * sizeof(cl_uint2), ranges.data());
-    cx_ = store(cx);
-    cy_ = store(cy);
-    cz_ = store(cz);
+    cx_ = store(r.cx);
+    cy_ = store(r.cy);
+    cz_ = store(r.cz);
     auto floats = [&](const std::vector<float>& v) {
       return v.empty() ? cl::Buffer(context_, CL_MEM_READ_ONLY, 16)
                        : cl::Buffer(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(float), const_cast<float*>(v.data()));
@@ -295,17 +316,17 @@ class OctreeOpenCl : public Variant {
 
   // Gradients at every pixel's isosurface hit, by the "gradient" kernel; returns its milliseconds.
   double iso_gradients(const std::vector<double>& field, std::vector<Eigen::Vector3d>& gradients) {
-    const RenderFrame& frame = *frame_;
+    const RenderFrame& frame = *scene_.frame;
     gradients.assign(std::size_t(frame.width()) * std::size_t(frame.height()), Eigen::Vector3d::Zero());
     std::vector<cl_float4> points;
     std::vector<int> leaves;
     std::vector<std::size_t> pixels;
     for (int y = 0; y < frame.height(); ++y)
       for (int x = 0; x < frame.width(); ++x)
-        if (const int k = iso_hit(frame, rbf_, field, x, y); k >= 0) {
+        if (const int k = iso_hit(frame, scene_.rbf, field, x, y); k >= 0) {
           const Eigen::Vector3d p = frame.fragment(x, y, k);
           const int leaf = octree_->leaf_of(p);
-          const Eigen::Vector3d local = p - leaf_centre_[std::size_t(leaf)];
+          const Eigen::Vector3d local = p - octree_->cells()[std::size_t(leaf)].origin;
           points.push_back(cl_float4{{float(local.x()), float(local.y()), float(local.z()), 0.0f}});
           leaves.push_back(leaf);
           pixels.push_back(std::size_t(y) * std::size_t(frame.width()) + std::size_t(x));
@@ -334,6 +355,48 @@ FCV_REGISTER_VARIANT(rbf_octree_opencl, "rbf", "octree-opencl",
 FCV_REGISTER_VARIANT(rbf_octree_opencl_half, "rbf", "octree-opencl-half",
                      "octree-opencl with centres and fragment positions stored as half floats (cell-local), float arithmetic",
                      false, [] { return std::make_unique<OctreeOpenCl>(true); });
+
+}  // namespace fcv::rbf
+#else  // !FCV_RBF_OPENCL: the same variant names, rendering with octree-cpu.
+#include "accelerated/rbf/octree_cpu.h"
+
+#include <iostream>
+#include <mutex>
+
+namespace fcv::rbf {
+
+namespace {
+
+class OctreeOpenClFallback : public Variant {
+ public:
+  explicit OctreeOpenClFallback(const char* name) : name_(name) {}
+  void prepare(const Scene& scene, const RenderSettings& settings) override {
+    static std::once_flag said;
+    std::call_once(said, [&] {
+      std::cerr << "fcv: rbf/" << name_ << ": fcv was built without OpenCL (FCV_WITH_OPENCL=OFF); rendering with octree-cpu\n";
+    });
+    cpu_.prepare(scene, settings);
+  }
+  RenderOutput render() override {
+    RenderOutput out = cpu_.render();
+    out.counters["opencl_fallback"] = 1;
+    return out;
+  }
+  std::size_t model_bytes() const override { return cpu_.model_bytes(); }
+
+ private:
+  const char* name_;
+  OctreeCpu cpu_;
+};
+
+}  // namespace
+
+FCV_REGISTER_VARIANT(rbf_octree_opencl, "rbf", "octree-opencl",
+                     "octree-opencl (this build has no OpenCL: renders with octree-cpu)", false,
+                     [] { return std::make_unique<OctreeOpenClFallback>("octree-opencl"); });
+FCV_REGISTER_VARIANT(rbf_octree_opencl_half, "rbf", "octree-opencl-half",
+                     "octree-opencl-half (this build has no OpenCL: renders with octree-cpu)", false,
+                     [] { return std::make_unique<OctreeOpenClFallback>("octree-opencl-half"); });
 
 }  // namespace fcv::rbf
 #endif  // FCV_RBF_OPENCL

@@ -21,7 +21,6 @@
 #include <vtkSmartPointer.h>
 
 #include <cmath>
-#include <optional>
 
 namespace fcv::rbf {
 
@@ -31,9 +30,7 @@ class VtkGaussianPeer : public Variant {
  public:
   void prepare(const Scene& scene, const RenderSettings& settings) override {
     threads_ = settings.threads;
-    model_ = load_scene_model(scene, threads_);
-    rbf_ = parse_rbf_scene(scene, *model_);
-    frame_.emplace(scene, *model_, rbf_);
+    scene_ = load_rbf_scene(scene, threads_);
     const auto data = load_dataset_cached(scene.dataset);
     const JsonFields f = scene.fields();
     const ScalarPoints points = points_from_dataset(*data, f.string("attribute", std::string()));
@@ -54,7 +51,7 @@ class VtkGaussianPeer : public Variant {
   }
 
   RenderOutput render() override {
-    const RenderFrame& frame = *frame_;
+    const RenderFrame& frame = *scene_.frame;
     // Every fragment as a probe point, in field order.
     auto probe_points = vtkSmartPointer<vtkPoints>::New();
     probe_points->SetDataTypeToDouble();
@@ -68,7 +65,7 @@ class VtkGaussianPeer : public Variant {
     RenderOutput out;
     out.field = interpolate(probe_points);
     std::size_t hits = 0;
-    out.image = compose_image(frame, rbf_, out.field,
+    out.image = compose_image(frame, scene_.rbf, out.field,
                               [&](int, int, const Eigen::Vector3d& p) { return central_difference(p); }, threads_, &hits);
     out.counters["fragments"] = double(frame.fragment_count());
     out.counters["input_points"] = double(source_->GetNumberOfPoints());
@@ -79,9 +76,7 @@ class VtkGaussianPeer : public Variant {
 
  private:
   int threads_ = 0;
-  std::shared_ptr<const Model> model_;
-  RbfScene rbf_;
-  std::optional<RenderFrame> frame_;
+  LoadedRbfScene scene_;
   vtkSmartPointer<vtkPolyData> source_;
   double spacing_ = 1;
   std::size_t input_bytes_ = 0;

@@ -8,7 +8,6 @@
 #include "reference/rbf/render_frame.h"
 
 #include <memory>
-#include <optional>
 
 namespace fcv::rbf {
 
@@ -18,13 +17,12 @@ class RbfReference : public Variant {
  public:
   void prepare(const Scene& scene, const RenderSettings& settings) override {
     threads_ = settings.threads;
-    model_ = load_scene_model(scene, threads_);
-    rbf_ = parse_rbf_scene(scene, *model_);
-    frame_.emplace(scene, *model_, rbf_);
+    scene_ = load_rbf_scene(scene, threads_);
   }
 
   RenderOutput render() override {
-    const RenderFrame& frame = *frame_;
+    const RenderFrame& frame = *scene_.frame;
+    const Model& model = *scene_.model;
     RenderOutput out;
     out.field.resize(frame.fragment_count());
     parallel_for(0, std::size_t(frame.height()), threads_, [&](std::size_t row) {
@@ -32,25 +30,23 @@ class RbfReference : public Variant {
       for (int x = 0; x < frame.width(); ++x) {
         const RenderFrame::Span& s = frame.span(x, y);
         double* f = out.field.data() + frame.field_offset(x, y);
-        for (int k = s.begin; k < s.end; ++k) f[k - s.begin] = model_->evaluate(frame.fragment(x, y, k));
+        for (int k = s.begin; k < s.end; ++k) f[k - s.begin] = model.evaluate(frame.fragment(x, y, k));
       }
     });
     std::size_t hits = 0;
-    out.image = compose_image(frame, rbf_, out.field, [&](int, int, const Eigen::Vector3d& x) { return model_->gradient(x); },
+    out.image = compose_image(frame, scene_.rbf, out.field, [&](int, int, const Eigen::Vector3d& x) { return model.gradient(x); },
                               threads_, &hits);
     out.counters["fragments"] = double(frame.fragment_count());
-    out.counters["gaussians_evaluated"] = double(frame.fragment_count() + hits) * double(model_->size());
-    out.counters["rbfs"] = double(model_->size());
+    out.counters["gaussians_evaluated"] = double(frame.fragment_count() + hits) * double(model.size());
+    out.counters["rbfs"] = double(model.size());
     return out;
   }
 
-  std::size_t model_bytes() const override { return model_ ? model_->bytes() : 0; }
+  std::size_t model_bytes() const override { return scene_.model ? scene_.model->bytes() : 0; }
 
  private:
   int threads_ = 0;
-  std::shared_ptr<const Model> model_;
-  RbfScene rbf_;
-  std::optional<RenderFrame> frame_;
+  LoadedRbfScene scene_;
 };
 
 }  // namespace

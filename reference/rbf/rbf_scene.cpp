@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "datasets/registry.h"
 #include "reference/rbf/encoder.h"
+#include "reference/rbf/render_frame.h"
 #include "reference/rbf/scalar_points.h"
 
 #include <algorithm>
@@ -127,6 +128,14 @@ std::shared_ptr<const Model> load_scene_model(const Scene& scene, int threads) {
   }
   cache.emplace(key.str(), model);
   return model;
+}
+
+LoadedRbfScene load_rbf_scene(const Scene& scene, int threads) {
+  LoadedRbfScene s;
+  s.model = load_scene_model(scene, threads);
+  s.rbf = parse_rbf_scene(scene, *s.model);
+  s.frame = std::make_shared<const RenderFrame>(scene, *s.model, s.rbf);
+  return s;
 }
 
 }  // namespace fcv::rbf

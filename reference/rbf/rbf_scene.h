@@ -54,4 +54,15 @@ RbfScene parse_rbf_scene(const Scene& scene, const Model& model);
 // process so that every variant of a case renders the same model.
 std::shared_ptr<const Model> load_scene_model(const Scene& scene, int threads);
 
+class RenderFrame;  // render_frame.h
+
+// What every rbf variant's prepare() loads: the scene's model (load_scene_model), its rbf fields
+// (parse_rbf_scene) and the frame's fragments (RenderFrame, render_frame.h).
+struct LoadedRbfScene {
+  std::shared_ptr<const Model> model;
+  RbfScene rbf;
+  std::shared_ptr<const RenderFrame> frame;
+};
+LoadedRbfScene load_rbf_scene(const Scene& scene, int threads);
+
 }  // namespace fcv::rbf

@@ -108,9 +108,18 @@ Eigen::Vector3d RenderFrame::fragment(int x, int y, int k) const {
   return centre_ + ray.origin + ray_parameter(ray, k) * ray.dir;
 }
 
+void RenderFrame::fragments(int x, int y, Eigen::Vector3d* out) const {
+  const Span& s = span(x, y);
+  if (s.end <= s.begin) return;
+  const Ray ray = camera_.ray(x + 0.5, y + 0.5);
+  for (int k = s.begin; k < s.end; ++k) out[k - s.begin] = centre_ + ray.origin + ray_parameter(ray, k) * ray.dir;
+}
+
 Eigen::Vector4f classify(const RbfScene& rbf, double value, double alpha_step) {
   const Eigen::Vector4f c = rbf.table((value + rbf.bias) * rbf.scale);
-  const float a = correct_opacity(std::clamp(c[3], 0.0f, 1.0f), alpha_step);
+  // At step 1 the correction is the identity (1 − (1 − α) is exact in double): skip its pow.
+  const float alpha = std::clamp(c[3], 0.0f, 1.0f);
+  const float a = alpha_step == 1.0 ? alpha : correct_opacity(alpha, alpha_step);
   return {c[0] * a, c[1] * a, c[2] * a, a};
 }
 

@@ -47,6 +47,9 @@ class RenderFrame {
 
   // World position of fragment k of pixel (x, y) (slice k, or the plane point for k = 0 in plane mode).
   Eigen::Vector3d fragment(int x, int y, int k) const;
+  // Every fragment of pixel (x, y), span order, into out[0 .. span.end − span.begin): the same
+  // positions as fragment(), with the pixel's ray computed once.
+  void fragments(int x, int y, Eigen::Vector3d* out) const;
 
  private:
   Camera camera_;
