@@ -52,8 +52,9 @@ void run_render(RenderOptions o) {
 
   const nlohmann::json& record = result.records.back();  // the variant's (the reference when it is the only one)
   if (record["failed"].get<bool>()) throw std::runtime_error(record["message"].get<std::string>());
-  std::cerr << "fcv render: " << c.scene.technique << "/" << o.variant << " " << c.scene.width << "x" << c.scene.height
-            << " in " << record["time_ms"]["median"].get<double>() << " ms\n";
+  std::cerr << "fcv render: " << c.scene.technique << "/" << o.variant;
+  if (result.images.count(o.variant)) std::cerr << " " << c.scene.width << "x" << c.scene.height;
+  std::cerr << " in " << record["time_ms"]["median"].get<double>() << " ms\n";
   if (!o.out.empty()) {
     auto it = result.images.find(o.variant);
     if (it == result.images.end()) fail_input(o.out, "--out: variant '" + o.variant + "' renders no image");
