@@ -114,9 +114,10 @@ Image MipOrderedRenderer::render(const Camera& camera, int threads, std::map<std
       for (std::uint32_t i = group.begin; i < group.end; ++i) {
         const OrderedVoxel& v = voxels[i];
         if (v.g * s < epsilon) break;  // early stop: the rest of the group is dimmer
-        ++processed[chunk];
         const int d = v.index[a.axis], column = v.index[a.column], row = v.index[a.row];
         const Factorization::Slice& slice = f.slices[std::size_t(d)];
+        if (slice.outside(column, row)) continue;  // as shear_warp.cpp: outside the slice's extent
+        ++processed[chunk];
         const std::size_t pixel = std::size_t(base_row(slice, f.perspective, row)) * std::size_t(f.width) +
                                   std::size_t(base_column(slice, f.perspective, column));
         // As the depth-ordered projection computes it (shear_warp.cpp).

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/sampling.h"
 #include "reference/twolevel/representative.h"
 
 #include <algorithm>
@@ -54,6 +55,13 @@ Eigen::Vector2d Factorization::base_position(double px, double py) const {
   return {w[u] + t * view_index[u], w[v] + t * view_index[v]};
 }
 
+bool Factorization::ray_in_volume(double px, double py) const {
+  const Eigen::Vector3d w = warp_origin + px * warp_dx + py * warp_dy;
+  double t0, t1;
+  if (!intersect_box(perspective ? eye : w, perspective ? w : view_index, box_lo, box_hi, t0, t1)) return false;
+  return t1 > std::max(t0, 0.0);
+}
+
 Factorization factorize(const Camera& camera, const Grid& grid) {
   Factorization f;
   f.perspective = camera.spec().projection == Projection::Perspective;
@@ -100,11 +108,19 @@ Factorization factorize(const Camera& camera, const Grid& grid) {
     row_min = std::min(row_min, round_to_pixel(s.row_offset));
     row_max = std::max(row_max, round_to_pixel(s.scale * (rows - 1) + s.row_offset));
   }
+  // The outermost voxels whose nearest pixel's centre lies outside [first, last] centre (Slice::outside_columns).
+  auto outside = [&](double first, double last, int count, int (&out)[2]) {
+    constexpr double eps = 1e-9;
+    if (round_to_pixel(first) < first - eps) out[0] = 0;
+    if (round_to_pixel(last) > last + eps) out[1] = count - 1;
+  };
   for (auto& s : f.slices) {
     s.column_offset -= column_min;
     s.row_offset -= row_min;
     s.column_shift = round_to_pixel(s.column_offset);
     s.row_shift = round_to_pixel(s.row_offset);
+    outside(s.column_offset, s.scale * (columns - 1) + s.column_offset, columns, s.outside_columns);
+    outside(s.row_offset, s.scale * (rows - 1) + s.row_offset, rows, s.outside_rows);
   }
   f.width = column_max - column_min + 1;
   f.height = row_max - row_min + 1;
@@ -126,6 +142,11 @@ Factorization factorize(const Camera& camera, const Grid& grid) {
     f.warp_origin[u] -= column_min;
     f.warp_origin[v] -= row_min;
   }
+  f.box_hi = Eigen::Vector3d(grid.dims[0] - 1, grid.dims[1] - 1, grid.dims[2] - 1);
+  f.box_lo[u] -= column_min;
+  f.box_hi[u] -= column_min;
+  f.box_lo[v] -= row_min;
+  f.box_hi[v] -= row_min;
   return f;
 }
 
@@ -284,14 +305,19 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
   const bool ascending = f.ascending;
   const float* shade_factor = shading_.factor.data();
   const float* shade_highlight = shading_.highlight.data();
-  const float* correction = opacity_correction_.data();
+  // The field exists between the outermost voxel centres (the reference integrates over
+  // [0, dims - 1]): the front and back slices stand for half a slice step each, the others for
+  // a whole one (the convention of warp_base_plane, across the slices).
+  const bool end_slice = depth == 0 || depth == int(f.slices.size()) - 1;
+  const float* correction = opacity_correction_.data() + (end_slice ? kCorrectionSteps + 2 : 0);
   const float* view_weight = view_weights_[std::size_t(style_id)].weight.data();
   const Eigen::Vector3d* directions = lists_->code().directions().data();
   const bool terminate = frame.terminate;
   const float termination = frame.termination;
   const float object_opacity = float(style.opacity);
   const float iso = style.iso ? float(*style.iso) : 0.0f;
-  const float step_world = float(frame.step_world);
+  const float step_world = float(end_slice ? 0.5 * frame.step_world : frame.step_world);
+  const double length_voxels = end_slice ? 0.5 * frame.length_voxels : frame.length_voxels;
   const float lmip_threshold = K == kLmip ? float(*style.lmip_threshold) : float(style.contour.lmip_threshold);
   const bool depth_cue = style.contour.compositing == ContourCompositing::MipDepthCue;
   const bool skip_runs = terminate && !open_link_.empty();
@@ -318,6 +344,7 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
       }
       continue;
     }
+    if (slice.outside(int(v->column), int(v->row))) continue;
     LocalPixel& local = local_[pixel];
     if (local.style == style_id) {
       const int gap = ascending ? depth - local.last_depth : local.last_depth - depth;
@@ -388,7 +415,7 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
     } else if constexpr (K == kContourBlend) {
       if (s[3] < 1.0f - 1e-7f) {
         const Rgba c = contour_blend_sample(style.contour, style.colour, v->sample[0], view_weight[v->normal],
-                                            v->sample[1], frame.length_voxels, directions[v->normal],
+                                            v->sample[1], length_voxels, directions[v->normal],
                                             frame.view, scene_->scene.material);
         const float w = 1.0f - s[3];
         for (int i = 0; i < 4; ++i) s[i] += w * float(c[i]);
@@ -454,13 +481,17 @@ Image ShearWarpRenderer::render(const Camera& camera, int threads, std::map<std:
       view_weights_[s].update(frame.view, b.scene.styles[s].contour.exponent, lists_->code());
   if (opacity_correction_.empty() || correction_length_ != frame.length_voxels) {  // the step changes with the view
     correction_length_ = frame.length_voxels;
-    opacity_correction_.resize(kCorrectionSteps + 2);
-    for (int i = 0; i <= kCorrectionSteps; ++i) {
-      const Eigen::Vector4f white(1, 1, 1, float(i) / kCorrectionSteps);
-      opacity_correction_[std::size_t(i)] =
-          float(dvr_sample(white, 1.0, frame.length_voxels, Eigen::Vector3d::Zero(), frame.view, b.scene.material)[3]);
+    // Two tables: for a whole slice step, and for the half step of the front and back slices.
+    opacity_correction_.resize(2 * (kCorrectionSteps + 2));
+    for (int half = 0; half < 2; ++half) {
+      float* table = opacity_correction_.data() + half * (kCorrectionSteps + 2);
+      const double length = half ? 0.5 * frame.length_voxels : frame.length_voxels;
+      for (int i = 0; i <= kCorrectionSteps; ++i) {
+        const Eigen::Vector4f white(1, 1, 1, float(i) / kCorrectionSteps);
+        table[i] = float(dvr_sample(white, 1.0, length, Eigen::Vector3d::Zero(), frame.view, b.scene.material)[3]);
+      }
+      table[kCorrectionSteps + 1] = table[kCorrectionSteps];
     }
-    opacity_correction_[kCorrectionSteps + 1] = opacity_correction_[kCorrectionSteps];
   }
   frame.depth = voxel_depth(f, b.grid(), frame.view, b.summary.bounding_radius);
 
@@ -519,6 +550,7 @@ Image warp_base_plane(const Factorization& f, const Camera& camera, const float*
     for (int x = 0; x < camera.width(); ++x) {
       const Eigen::Vector2d p = f.perspective ? f.base_position(x + 0.5, double(y) + 0.5) : Eigen::Vector2d(start + x * step);
       if (!(p.x() > -1 && p.y() > -1 && p.x() < w && p.y() < h)) continue;
+      if (!f.ray_in_volume(x + 0.5, double(y) + 0.5)) continue;
       const int x0 = int(std::floor(p.x())), y0 = int(std::floor(p.y()));
       const float fx = float(p.x() - x0), fy = float(p.y() - y0);
       float* out = image.at(x, int(y));

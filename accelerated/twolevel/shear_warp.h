@@ -46,6 +46,18 @@ struct Factorization {
   struct Slice {
     double scale = 1, column_offset = 0, row_offset = 0;
     int column_shift = 0, row_shift = 0;  // parallel: the rounded offsets (scale 1)
+    // The outermost column and row of the slice whose nearest base-plane pixel lies outside
+    // the slice's extent between its outermost voxel centres (-1: none). The reference's field
+    // exists between the outermost centres only (reference/twolevel/ray_caster.cpp), so a ray
+    // through that pixel's centre misses the slice there; projecting the voxel anyway would
+    // widen every sheared slice by up to half a voxel on each side (Lacroute & Levoy §3: a voxel
+    // is a sample at its centre), which grows into a chord error of up to 0.5 / tan(angle)
+    // voxels on a face seen nearly edge-on.
+    int outside_columns[2] = {-1, -1}, outside_rows[2] = {-1, -1};
+    bool outside(int column, int row) const {
+      return column == outside_columns[0] || column == outside_columns[1] || row == outside_rows[0] ||
+             row == outside_rows[1];
+    }
   };
   std::vector<Slice> slices;
   int width = 0, height = 0;        // base-plane size
@@ -54,7 +66,13 @@ struct Factorization {
   // coordinates is affine in (px, py); perspective: the ray direction (scaled to unit length
   // along the view) is.
   Eigen::Vector3d warp_origin{0, 0, 0}, warp_dx{0, 0, 0}, warp_dy{0, 0, 0};
+  // The volume's box between the outermost voxel centres, [0, dims - 1] per axis, in the
+  // frame of the warp (index coordinates, shifted like the base plane along column and row).
+  Eigen::Vector3d box_lo{0, 0, 0}, box_hi{0, 0, 0};
   Eigen::Vector2d base_position(double px, double py) const;
+  // Whether the ray of image position (px, py) crosses the box with a chord of positive
+  // length, as the reference's rays must to sample anything (reference/twolevel/ray_caster.cpp).
+  bool ray_in_volume(double px, double py) const;
 };
 
 // Throws InputError when a perspective eye lies within the volume's extent along the
@@ -83,6 +101,11 @@ struct VoxelDepth {
 VoxelDepth voxel_depth(const Factorization& f, const Grid& grid, const Eigen::Vector3d& view_dir, double bounding_radius);
 
 // The warp of a base-plane image (RGBA at every `stride` floats, row by row) into the image.
+// A voxel is a sample at its centre and the reconstructed field exists between the outermost
+// centres only (Lacroute & Levoy §3: the volume is a sampled continuous function; the reference
+// samples within [0, dims - 1]): image pixels whose ray misses that box stay empty, instead of
+// taking the bilinear ramp of the border base-plane pixels towards the empty ones outside, which
+// would widen the volume's silhouette by up to one voxel (measured: neghip at azimuth 89°).
 Image warp_base_plane(const Factorization& f, const Camera& camera, const float* rgba, std::size_t stride, int threads);
 
 struct ShearWarpOptions {

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <map>
 
@@ -256,7 +257,10 @@ TEST(ShearWarpTermination, SkipsVoxelsAndKeepsTheImage) {
   ert.termination_opacity = 0.99;
   const Image early = p.shear_warp(camera, 0, ert, &terminated);
   EXPECT_LT(terminated.at("voxels_processed"), 0.9 * all.at("voxels_processed"));
-  EXPECT_LE(compare_images(full, early).max_abs, 0.011);
+  // What a terminated pixel leaves out is at most its remaining transparency times the
+  // brightest shaded colour, ambient + diffuse + specular = 1.2 for a white transfer function.
+  const PhongMaterial m;
+  EXPECT_LE(compare_images(full, early).max_abs, (1 - ert.termination_opacity) * (m.ambient + m.diffuse + m.specular));
 }
 
 // The opaque pixel links only change how the voxels behind opaque pixels are passed over: the
@@ -287,6 +291,63 @@ TEST(ShearWarpTermination, OpaquePixelLinksKeepTheImageAndReadFewerVoxels) {
     EXPECT_EQ(c_plain.at("voxels_visited"), c_plain.at("voxels_stored"));
     EXPECT_LT(c_linked.at("voxels_visited"), 0.8 * c_plain.at("voxels_visited"));
     EXPECT_GE(c_linked.at("voxels_visited"), c_linked.at("voxels_processed"));
+  }
+}
+
+
+// The volume boundary (Lacroute & Levoy §3: a voxel is a sample at its centre; the
+// reconstructed field exists between the outermost centres, as the reference samples it within
+// [0, dims - 1]). A constant volume, bright up to its faces, seen along an axis: the x-ray
+// integral is (dims - 1) voxels long (the front and back slices stand for half a slice step
+// each) and the image ends exactly where the reference's does. Before the convention was
+// shared, shear-warp integrated dims slices (0.77 against 0.73 here) and its silhouette took a
+// one-voxel bilinear ramp outside the reference's edge.
+TEST(ShearWarpBoundary, AxisViewOfAConstantVolumeEqualsTheReference) {
+  auto volume = test::make_volume({24, 20, 18}, [](const Eigen::Vector3d&) { return 1.0; });
+  const LabelVolume labels = test::uniform_labels(volume->grid);
+  const json objects = json::array({{{"label", 1}, {"mode", "xray"}, {"xray_scale", 1.0 / 30}}});
+  ShearWarpPair p({{"objects", objects}}, volume, labels);
+  CameraSpec spec;  // azimuth 0, elevation 0: along -x
+  spec.azimuth_deg = 0;
+  spec.elevation_deg = 0;
+  const Camera camera(spec, volume->grid.bounding_radius(), 61, 53);
+  const Image ref = reference_image(p, camera), sw = p.shear_warp(camera);
+  int inside = 0, outside = 0;
+  double worst = 0;
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const float a = ref.at(x, y)[3], b = sw.at(x, y)[3];
+      worst = std::max(worst, double(std::abs(a - b)));
+      (a > 0 ? inside : outside) += 1;
+      if (a > 0) {
+        EXPECT_NEAR(a, 23.0 / 30, 1e-6) << x << ", " << y;
+      }
+    }
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(inside, 100);
+  EXPECT_GT(outside, 100);
+}
+
+// The same volume as DVR, its faces seen nearly edge-on (azimuth 89: the worst neghip view
+// before the fix) and at other views away from 45 degrees: what remains is the nearest-voxel
+// rounding of each slice's shear (half a voxel, which moves a ray's chord through a face tilted
+// by 1 degree by up to 0.5 / tan(1 degree) = 29 voxels, before Slice::outside_columns). Measured
+// 42.3, 31.1, 42.0 and 46.0 dB (42.8, 27.2, 40.4 and 32.7 without Slice::outside_columns).
+TEST(ShearWarpBoundary, FacesSeenEdgeOnAgainstTheReference) {
+  auto volume = test::make_volume({32, 30, 28}, [](const Eigen::Vector3d& q) { return 0.8 + 0.2 * std::cos(0.3 * q.x()); });
+  const LabelVolume labels = test::uniform_labels(volume->grid);
+  const json tf = {{"points", json::array({json::array({0, 1, 0.9, 0.8, 0.04}), json::array({1, 1, 0.9, 0.8, 0.04})})}};
+  const json objects = json::array({{{"label", 1}, {"mode", "dvr"}, {"tf", tf}}});
+  ShearWarpPair p({{"objects", objects}}, volume, labels);
+  struct View { double azimuth, elevation, bound; };
+  for (const auto& [azimuth, elevation, bound] : std::vector<View>{{89, 0, 38}, {1, 2, 29}, {89, 20, 38}, {30, 10, 40}}) {
+    CameraSpec spec;
+    spec.azimuth_deg = azimuth;
+    spec.elevation_deg = elevation;
+    const Camera camera(spec, volume->grid.bounding_radius(), kImage, kImage);
+    const double db = test::psnr(reference_image(p, camera), p.shear_warp(camera));
+    std::printf("edge-on boundary: azimuth %g, elevation %g: %.2f dB\n", azimuth, elevation, db);
+    EXPECT_GT(db, bound) << "azimuth " << azimuth << ", elevation " << elevation;
   }
 }
 
