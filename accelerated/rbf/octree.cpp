@@ -116,17 +116,39 @@ void Octree::build(int cell, std::vector<std::uint32_t> listed, const std::vecto
   for (int c = 0; c < 8; ++c) build(first + c, std::move(child_lists[std::size_t(c)]), child_centres[std::size_t(c)]);
 }
 
+// The largest |w φ| of RBF i anywhere in the box: at the box point nearest its centre.
+double Octree::bound_in_box(std::uint32_t i, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
+  const double t = squared_distance_to_box(model_->centers[i], lo, hi) / (model_->widths[i] * model_->widths[i]);
+  return std::abs(model_->weights[i]) * radial_basis(model_->basis, t).value;
+}
+
 void Octree::make_leaf(int cell, std::vector<std::uint32_t> listed) {
   OctreeCell& leaf = cells_[std::size_t(cell)];
+  if (settings_.total_bound) {
+    // Every RBF not listed, by its bound in the cell; the smallest are left out while their sum
+    // stays below ε, the rest are listed too (those reaching the cell have a bound > ε already).
+    std::vector<char> in(model_->size(), 0);
+    for (std::uint32_t i : listed) in[i] = 1;
+    std::vector<std::pair<double, std::uint32_t>> rest;
+    for (std::uint32_t i = 0; i < model_->size(); ++i)
+      if (!in[i]) rest.push_back({bound_in_box(i, leaf.lo, leaf.hi), i});
+    std::sort(rest.begin(), rest.end());
+    double left_out = 0;
+    for (const auto& [bound, i] : rest) {
+      if (left_out + bound < epsilon_) {
+        left_out += bound;
+      } else {
+        listed.push_back(i);
+      }
+    }
+    std::sort(listed.begin(), listed.end());
+  }
   leaf.listed = std::uint32_t(listed.size());
   const std::size_t n = std::size_t(settings_.most_significant);
   if (n > 0 && listed.size() > n) {
     // Significance: the largest |w φ| anywhere in the cell (at the box point nearest the centre).
     std::vector<std::pair<double, std::uint32_t>> ranked;
-    for (std::uint32_t i : listed) {
-      const double t = squared_distance_to_box(model_->centers[i], leaf.lo, leaf.hi) / (model_->widths[i] * model_->widths[i]);
-      ranked.push_back({-std::abs(model_->weights[i]) * radial_basis(model_->basis, t).value, i});
-    }
+    for (std::uint32_t i : listed) ranked.push_back({-bound_in_box(i, leaf.lo, leaf.hi), i});
     std::sort(ranked.begin(), ranked.end());
     listed.clear();
     for (std::size_t r = 0; r < ranked.size(); ++r) {

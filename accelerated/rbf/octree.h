@@ -3,6 +3,8 @@
 // An RBF reaches a cell when its radius of influence r_i = σ_i sqrt(2 ln(|w_i|/ε))
 // (rbf_model.h influence_radius) reaches the cell's box; beyond r_i its contribution is below ε,
 // so at any point the octree's sum differs from the full sum by at most (RBFs not listed) · ε.
+// With the "total" bound (OctreeSettings::total_bound) a leaf lists more RBFs, nearest first,
+// until the ones left out add up to less than ε anywhere in it, so the difference is below ε.
 // Cells are split at the median of the centres inside them ("non-uniform spatial subdivision
 // based on basis function centre locations"); splitting stops when a cell holds fewer than h RBFs,
 // at the maximum depth, or when the fullest of the eight children would not hold significantly
@@ -100,6 +102,7 @@ class Octree {
   void build(int cell, std::vector<std::uint32_t> listed, const std::vector<std::uint32_t>& centres_inside);
   void make_leaf(int cell, std::vector<std::uint32_t> listed);
   bool reaches(std::uint32_t rbf, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const;
+  double bound_in_box(std::uint32_t rbf, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const;
 };
 
 }  // namespace fcv::rbf

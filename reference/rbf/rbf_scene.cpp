@@ -31,7 +31,7 @@ TransferFunction default_table() {
 
 OctreeSettings parse_octree(const JsonFields& f) {
   f.warn_unknown({"epsilon", "max_rbfs_per_cell", "min_reduction", "max_depth", "most_significant",
-                  "corner_correction", "programs"});
+                  "corner_correction", "programs", "bound"});
   OctreeSettings s;
   s.epsilon = f.number("epsilon", s.epsilon, 1e-12, 1.0);
   s.max_rbfs_per_cell = int(f.integer("max_rbfs_per_cell", s.max_rbfs_per_cell, 1, 1000000));
@@ -39,6 +39,7 @@ OctreeSettings parse_octree(const JsonFields& f) {
   s.max_depth = int(f.integer("max_depth", s.max_depth, 0, 16));
   s.most_significant = int(f.integer("most_significant", s.most_significant, 0, 1000000));
   s.corner_correction = f.boolean("corner_correction", s.corner_correction);
+  s.total_bound = f.choice("bound", {"per-rbf", "total"}, "per-rbf") == "total";
   if (f.has("programs")) {
     const auto& a = f.json().at("programs");
     if (!a.is_array()) f.fail("programs", "expected an array of fragment-program sizes, e.g. [20, 40, 60, 80, 100]");
@@ -56,9 +57,11 @@ OctreeSettings parse_octree(const JsonFields& f) {
 RbfScene parse_rbf_scene(const Scene& scene, const Model& model) {
   const JsonFields f = scene.fields();
   f.warn_unknown({"technique", "dataset", "labels", "camera", "image", "budget", "model", "tolerance", "max_rbfs",
-                  "attribute", "mode", "slices", "table", "scale_bias", "opacity_slices", "plane", "isovalue",
+                  "criterion", "max_error", "centres", "basis", "seed", "reference", "attribute", "mode", "slices", "table", "scale_bias", "opacity_slices", "plane", "isovalue",
                   "iso_color", "octree", "description"});
   RbfScene s;
+  if (f.string("mode", std::string("slices")) == "encode")
+    f.fail("mode", "\"encode\" scenes measure the encoder: render them with the variants \"input\" and \"encoder\"");
   const std::string mode = f.choice("mode", {"slices", "plane", "iso"}, std::string("slices"));
   s.mode = mode == "plane" ? RenderMode::Plane : mode == "iso" ? RenderMode::Iso : RenderMode::Slices;
   s.slices = int(f.integer("slices", 32, 1, 4096));
@@ -107,11 +110,12 @@ std::shared_ptr<const Model> load_scene_model(const Scene& scene, int threads) {
   } else {
     if (!f.has("tolerance"))
       f.fail("model", "expected \"model\": {\"path\": \"model.json\"}, or a \"tolerance\" to encode the data set with");
-    options.tolerance = f.number("tolerance", std::nullopt, 1e-9, 1.0);
-    options.max_rbfs = std::size_t(f.integer("max_rbfs", long(options.max_rbfs), 1, 1000000));
+    options = encoder_options_from(f);
     attribute = f.string("attribute", std::string());
     options.threads = threads;
-    key << "encode:" << scene.dataset.display() << ":" << attribute << ":" << options.tolerance << ":" << options.max_rbfs;
+    key << "encode:" << scene.dataset.display() << ":" << attribute << ":" << to_string(options.criterion) << ":"
+        << options.tolerance << ":" << options.max_rbfs << ":" << to_string(options.centres) << ":"
+        << to_string(options.basis) << ":" << options.seed << ":" << options.max_error.value_or(0);
   }
 
   static std::mutex mutex;

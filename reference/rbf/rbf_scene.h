@@ -29,6 +29,10 @@ struct OctreeSettings {
   int max_depth = 8;
   int most_significant = 0;        // n: evaluate only the n most significant RBFs per cell (0 = all)
   bool corner_correction = true;   // with n > 0: omitted part stored at the cell corners, interpolated
+  // "per-rbf" (§5): an RBF is left out of a cell where its own contribution stays below ε, so the
+  // octree's error is at most (RBFs left out) · ε. "total": a cell also lists, nearest first, the
+  // RBFs it needs until those left out add up to less than ε anywhere in the cell: error ≤ ε.
+  bool total_bound = false;
   std::vector<int> programs;       // fixed fragment-program sizes (§6.2, e.g. 20..100); empty = one pass of any length
 };
 

@@ -63,6 +63,30 @@ TEST(RbfOctree, EqualsFullSumWithinEpsilonBound) {
   }
 }
 
+TEST(RbfOctree, TotalBoundKeepsTheErrorBelowEpsilon) {
+  // Dense Gaussians: several RBFs each just below ε at a point add up beyond it under the per-RBF rule.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pos(0, 20), width(0.8, 1.5), weight(0.2, 1.0);
+  Model model;
+  for (int i = 0; i < 1500; ++i) model.add({pos(rng), pos(rng), pos(rng)}, width(rng), weight(rng));
+  model.input.bounds = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(20)};
+  model.input.range = {0, 1};
+  OctreeSettings s;
+  s.epsilon = 1e-3;
+  s.max_rbfs_per_cell = 24;
+  const Octree per_rbf(model, s);
+  s.total_bound = true;
+  const Octree total(model, s);
+  double worst_per_rbf = 0, worst_total = 0;
+  for (const Eigen::Vector3d& x : probe_points(total, 3)) {
+    worst_total = std::max(worst_total, std::abs(total.evaluate(x) - model.evaluate(x)));
+    worst_per_rbf = std::max(worst_per_rbf, std::abs(per_rbf.evaluate(x) - model.evaluate(x)));
+  }
+  EXPECT_LT(worst_total, total.epsilon());
+  EXPECT_GT(worst_per_rbf, per_rbf.epsilon());  // the per-RBF rule's bound is (RBFs left out) · ε, and it shows
+  EXPECT_GE(total.rbfs().size(), per_rbf.rbfs().size());
+}
+
 TEST(RbfOctree, CornerErrorCorrectionReducesTruncationError) {
   const Model model = random_model(3);
   OctreeSettings s;
