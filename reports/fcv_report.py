@@ -284,6 +284,25 @@ def speed_error_chart(technique, dataset, records, kind, charts_dir, variant_sty
     return stem
 
 
+def mark_azimuth_regimes(ax_e, ax_t, records, kind):
+    """Azimuth sweeps (shear-warp): the principal-axis switches at 45° (+ k·90°) and the worst view."""
+    xs = [r["sweep"]["value"] for r in records]
+    lo, hi = min(xs), max(xs)
+    k = math.ceil((lo - 45) / 90.0)
+    while 45 + 90 * k <= hi:
+        x = 45 + 90 * k
+        for ax in (ax_e, ax_t):
+            ax.axvline(x, color="0.4", linestyle=":", linewidth=1.2)
+        ax_e.annotate("principal axis switches", (x, 0.05), xycoords=("data", "axes fraction"), fontsize=7,
+                      color="0.3", rotation=90, ha="right", va="bottom")
+        k += 1
+    scored = [r for r in records if r.get("error") is not None and not r.get("failed") and error_value(r, kind) is not None]
+    if scored:
+        worst = (min if kind == "image" else max)(scored, key=lambda r: error_value(r, kind))
+        ax_e.scatter([worst["sweep"]["value"]], [error_value(worst, kind)], s=140, facecolors="none",
+                     edgecolors="tab:red", zorder=4, label="worst view: %g° (%s)" % (worst["sweep"]["value"], worst["variant"]))
+
+
 def stability_chart(group, records, charts_dir, variant_style):
     """Error and time against the swept value; returns (stem, field, breakdowns)."""
     field = records[0]["sweep"]["field"]
@@ -323,6 +342,8 @@ def stability_chart(group, records, charts_dir, variant_style):
     ax_t.set_yscale("log")
     ax_e.set_ylabel("PSNR (dB)" if kind == "image" else "relative RMS error")
     ax_t.set_ylabel("time per frame (ms, log)")
+    if field.endswith("azimuth"):
+        mark_azimuth_regimes(ax_e, ax_t, records, kind)
     ax_t.set_xlabel(field)
     ax_e.set_title("stability sweep %s" % group)
     for ax in (ax_e, ax_t):
@@ -609,7 +630,10 @@ def main():
                 md.append("- `%s` breaks down at %s = %g (%s)\n" % (variant, field, x, why))
             variants = {r["variant"] for r in rs if r.get("error") is not None or r.get("failed")}
             for variant in sorted(variants - {b[0] for b in breakdowns}):
-                md.append("- `%s` stays within the budget over the whole sweep\n" % variant)
+                if rs[0].get("budget"):
+                    md.append("- `%s` stays within the budget over the whole sweep\n" % variant)
+                else:
+                    md.append("- `%s`: no error budget (an exploratory sweep; see the chart and table)\n" % variant)
             md.append("\n![stability %s](charts/%s.png)\n" % (group, stem))
             md.append("[SVG](charts/%s.svg)\n" % stem)
             kind = error_kind(rs) or "image"
