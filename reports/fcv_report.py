@@ -465,6 +465,40 @@ def encoding_sweep_chart(group, records, charts_dir):
     return stem
 
 
+def octree_front_chart(dataset, records, charts_dir):
+    """Time against max error over every swept octree setting (ε, n per cell, h, ...) of one data set,
+    each sweep a series, the Pareto front over all of them dashed: the speed-versus-error front."""
+    pts = [(median_ms(r), (r.get("error") or {}).get("max_rel"), r) for r in records
+           if not r.get("failed") and r.get("error") is not None and median_ms(r)]
+    pts = [p for p in pts if p[1] is not None and p[1] > 0]
+    if len(pts) < 2:
+        return None
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    groups = []
+    for _, _, r in pts:
+        key = (r["sweep"]["group"], r["variant"])
+        if key not in groups:
+            groups.append(key)
+    for k, (group, variant) in enumerate(groups):
+        mine = sorted([p for p in pts if (p[2]["sweep"]["group"], p[2]["variant"]) == (group, variant)],
+                      key=lambda p: p[2]["sweep"]["value"])
+        ax.plot([p[0] for p in mine], [p[1] for p in mine], marker=VARIANT_MARKERS[k % len(VARIANT_MARKERS)],
+                markersize=4, linewidth=0.8, label="%s (%s, %s)" % (group, variant, mine[0][2]["sweep"]["field"]))
+    front = pareto_front([(t, e) for t, e, _ in pts], "field")
+    ax.plot([p[0] for p in front], [p[1] for p in front], color="tab:red", linestyle="--", linewidth=1.2,
+            label="Pareto front")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("time per frame (ms, log)")
+    ax.set_ylabel("max error against the full sum (relative, log)")
+    ax.set_title("RBF octree on %s: speed against error over its settings" % dataset)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=6, loc="best")
+    stem = "octree-front-" + file_stem(dataset)
+    save_chart(fig, charts_dir, stem)
+    return stem
+
+
 RBF_RENDER_HEADER = ["Data set", "Case", "Variant", "RBFs", "Cells", "Max per cell", "Slices", "Viewport",
                      "Frames/s", "Gaussians evaluated", "Fewer than full sum", "Gaussians/s", "Max error"]
 
@@ -640,6 +674,13 @@ def main():
             for r in sorted(rs, key=lambda r: (r["variant"], r["sweep"]["value"])):
                 stab_rows.append([group, "%g" % r["sweep"]["value"], variant_label(r), fmt_ms(median_ms(r)),
                                   fmt_error(r, kind), "yes" if r.get("within_budget") else "no"])
+        octree_sweeps = [r for r in swept if r["technique"] == "rbf" and r["sweep"]["field"].startswith("octree.")]
+        for dataset in sorted({r.get("dataset", "?") for r in octree_sweeps}):
+            stem = octree_front_chart(dataset, [r for r in octree_sweeps if r.get("dataset", "?") == dataset], charts_dir)
+            if stem:
+                md.append("### RBF octree on %s: the speed-versus-error front over its settings\n" % dataset)
+                md.append("![octree front %s](charts/%s.png)\n" % (dataset, stem))
+                md.append("[SVG](charts/%s.svg)\n" % stem)
         with open(os.path.join(tables_dir, "stability.tex"), "w", encoding="utf-8") as f:
             f.write(latex_table(["Sweep", "Value", "Variant", "Time (ms)", "Error", "Within budget"], stab_rows,
                                 "stability sweeps"))

@@ -29,6 +29,7 @@ struct EncodeArgs {
   int threads = 0;
   std::string centres = "max-error";
   std::string criterion = "rms";
+  double max_width = 1.0;
   std::string basis = "gaussian";
 };
 
@@ -40,6 +41,7 @@ void run_encode(const EncodeArgs& a) {
   if (a.max_rbfs <= 0) fail_input("--max-rbfs", "expected at least 1 RBF, got " + std::to_string(a.max_rbfs));
   opt.max_rbfs = std::size_t(a.max_rbfs);
   opt.seed = a.seed;
+  opt.max_width = a.max_width;
   opt.threads = a.threads;
   opt.centres = rbf::parse_centre_placement(a.centres, "--centres");
   opt.set_basis(rbf::parse_basis(a.basis, "--basis"));
@@ -84,6 +86,7 @@ CommandRegistrar reg(50, [](CLI::App& app) {
   c->add_option("--max-rbfs", args->max_rbfs, "most RBFs to use (default 2000)");
   c->add_option("--attribute", args->attribute, "mesh attribute to encode: NAME, NAME[c] or NAME[magnitude] (default: the first scalar point attribute)");
   c->add_option("--max-error", args->max_error, "also require the relative max error to be at most E");
+  c->add_option("--max-width", args->max_width, "widest RBF width as a fraction of the bounding-box diagonal (default 1)");
   c->add_option("--seed", args->seed, "seed of the least-squares point sample (default 1)");
   c->add_option("--centres", args->centres, "new centre: cluster's max-error point or value-weighted mean")
       ->check(CLI::IsMember({"mean", "max-error"}));

@@ -49,6 +49,7 @@ EncoderOptions encoder_options_from(const JsonFields& f) {
   o.centres = parse_centre_placement(f.choice("centres", {"mean", "max-error"}, "max-error"), f.field("centres"));
   o.set_basis(parse_basis(f.choice("basis", {"gaussian", "imq"}, "gaussian"), f.field("basis")));
   o.seed = std::uint64_t(f.integer("seed", 1, 0, std::numeric_limits<long>::max()));
+  o.max_width = f.number("max_width", 1.0, 1e-6, 1.0);
   return o;
 }
 
@@ -60,6 +61,7 @@ void EncoderOptions::validate() const {
     fail_input("--max-error", "expected a relative error > 0, got " + std::to_string(*max_error));
   if (max_rbfs == 0) fail_input("--max-rbfs", "expected at least 1 RBF, got 0");
   if (max_fit_points < 16) fail_input("max_fit_points", "expected at least 16");
+  if (!(max_width > 0) || !(max_width <= 1)) fail_input("--max-width", "expected a fraction of the diagonal in (0, 1], got " + std::to_string(max_width));
   if (threads < 0) fail_input("--threads", "expected a number >= 0");
 }
 
@@ -301,7 +303,7 @@ EncodeResult encode(const ScalarPoints& input, const EncoderOptions& opt) {
   const std::size_t n = pts.size();
   const double spacing = typical_spacing(pts);
   const double min_width = 0.5 * spacing;
-  const double max_width = std::max((pts.bounds[1] - pts.bounds[0]).norm(), 2 * spacing);
+  const double max_width = std::max(opt.max_width * (pts.bounds[1] - pts.bounds[0]).norm(), 2 * spacing);
   const PointBins bins(pts.positions, kPointsPerBin);
 
   const auto sample = fit_sample(n, opt.max_fit_points, opt.seed);

@@ -69,6 +69,9 @@ struct EncoderOptions {
   int threads = 0;
   CentrePlacement centres = CentrePlacement::MaxError;
   Basis basis = Basis::Gaussian;
+  // Widest σ allowed, as a fraction of the input's bounding-box diagonal: narrower RBFs reach
+  // fewer octree cells (accelerated/rbf), at the price of more RBFs for the same error.
+  double max_width = 1.0;
   std::size_t max_fit_points = 1 << 19;    // least-squares sample size (more points: a seeded random subset)
   std::function<void(const RoundReport&)> progress;  // called after every round
 
@@ -80,7 +83,7 @@ struct EncoderOptions {
 };
 
 // Encoder options from a scene's or suite case's fields (scenes/rbf/README.md): "tolerance"
-// (required), "criterion", "max_rbfs", "max_error", "centres", "basis", "seed".
+// (required), "criterion", "max_rbfs", "max_error", "centres", "basis", "seed", "max_width".
 EncoderOptions encoder_options_from(const JsonFields& f);
 
 struct EncodeResult {

@@ -57,7 +57,7 @@ OctreeSettings parse_octree(const JsonFields& f) {
 RbfScene parse_rbf_scene(const Scene& scene, const Model& model) {
   const JsonFields f = scene.fields();
   f.warn_unknown({"technique", "dataset", "labels", "camera", "image", "budget", "model", "tolerance", "max_rbfs",
-                  "criterion", "max_error", "centres", "basis", "seed", "reference", "attribute", "mode", "slices", "table", "scale_bias", "opacity_slices", "plane", "isovalue",
+                  "criterion", "max_error", "centres", "basis", "seed", "max_width", "reference", "attribute", "mode", "slices", "table", "scale_bias", "opacity_slices", "plane", "isovalue",
                   "iso_color", "octree", "description"});
   RbfScene s;
   if (f.string("mode", std::string("slices")) == "encode")
@@ -115,7 +115,7 @@ std::shared_ptr<const Model> load_scene_model(const Scene& scene, int threads) {
     options.threads = threads;
     key << "encode:" << scene.dataset.display() << ":" << attribute << ":" << to_string(options.criterion) << ":"
         << options.tolerance << ":" << options.max_rbfs << ":" << to_string(options.centres) << ":"
-        << to_string(options.basis) << ":" << options.seed << ":" << options.max_error.value_or(0);
+        << to_string(options.basis) << ":" << options.seed << ":" << options.max_error.value_or(0) << ":" << options.max_width;
   }
 
   static std::mutex mutex;

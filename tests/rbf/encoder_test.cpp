@@ -188,6 +188,21 @@ TEST(RbfEncoder, OptionsFromSceneFieldsAreValidated) {
   EXPECT_THAT(error_of({{"tolerance", 0.01}, {"criterion", "median"}}), HasSubstr("s.json: criterion"));
   EXPECT_THAT(error_of({{"tolerance", -1}}), HasSubstr("s.json: tolerance"));
   EXPECT_THAT(error_of({{"tolerance", 0.01}, {"max_rbfs", 0}}), HasSubstr("s.json: max_rbfs"));
+  EXPECT_THAT(error_of({{"tolerance", 0.01}, {"max_width", 1.5}}), HasSubstr("s.json: max_width"));
+}
+
+TEST(RbfEncoder, MaxWidthCapsEveryWidth) {
+  const auto pts = smooth_points();
+  EncoderOptions opt;
+  opt.tolerance = 0.01;
+  opt.max_width = 0.1;
+  const EncodeResult r = encode(pts, opt);
+  ASSERT_TRUE(r.tolerance_met) << r.stop_reason;
+  const double cap = 0.1 * (pts.bounds[1] - pts.bounds[0]).norm();
+  for (double w : r.model.widths) EXPECT_LE(w, cap * (1 + 1e-12));
+  EncoderOptions bad = opt;
+  bad.max_width = 0;
+  EXPECT_THROW(encode(pts, bad), InputError);
 }
 
 TEST(RbfEncoder, LargerToleranceGivesFewerRbfs) {
