@@ -4,6 +4,7 @@
 #include "reference/rbf/scalar_points.h"
 
 #include <functional>
+#include <random>
 
 namespace fcv::rbf::test {
 
@@ -36,6 +37,19 @@ inline Model three_gaussians() {
 // A smooth non-RBF field: products of sines, range about [-1, 1].
 inline double smooth_field(const Eigen::Vector3d& x) {
   return std::sin(0.35 * x.x()) * std::cos(0.27 * x.y()) + 0.5 * std::sin(0.22 * (x.z() + x.x()));
+}
+
+// 300 Gaussians of mixed sign and width scattered over [0, 20]^3, bias 0.25, range [-2, 2]: the
+// octree tests' random models.
+inline Model random_model(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(0, 20), width(0.4, 2.0), weight(0.05, 1.0), sign(0, 1);
+  Model m;
+  m.bias = 0.25;
+  for (int i = 0; i < 300; ++i) m.add({pos(rng), pos(rng), pos(rng)}, width(rng), (sign(rng) < 0.5 ? -1 : 1) * weight(rng));
+  m.input.bounds = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(20)};
+  m.input.range = {-2, 2};
+  return m;
 }
 
 }  // namespace fcv::rbf::test

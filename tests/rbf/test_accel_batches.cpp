@@ -8,6 +8,7 @@
 #include "reference/rbf/rbf_model.h"
 #include "reference/rbf/rbf_scene.h"
 #include "reference/rbf/render_frame.h"
+#include "tests/rbf/synthetic.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -21,17 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// 300 Gaussians of mixed sign and width over [0, 20]^3, range [-2, 2] (as test_octree.cpp).
-Model random_model(unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> pos(0, 20), width(0.4, 2.0), weight(0.05, 1.0), sign(0, 1);
-  Model m;
-  m.bias = 0.25;
-  for (int i = 0; i < 300; ++i) m.add({pos(rng), pos(rng), pos(rng)}, width(rng), (sign(rng) < 0.5 ? -1 : 1) * weight(rng));
-  m.input.bounds = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(20)};
-  m.input.range = {-2, 2};
-  return m;
-}
+using test::random_model;
 
 double abs_weight_sum(const Model& m) {
   double s = 0;

@@ -1,6 +1,7 @@
 // The octree of accelerated/rbf (seed paper §5) against the full sum of rbf_model.h.
 #include "accelerated/rbf/octree.h"
 #include "accelerated/rbf/gaussian_batch.h"
+#include "tests/rbf/synthetic.h"
 
 #include <gtest/gtest.h>
 
@@ -11,18 +12,7 @@
 namespace fcv::rbf {
 namespace {
 
-// 300 Gaussians of mixed sign and width scattered over [0, 20]^3, range [-2, 2].
-Model random_model(unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> pos(0, 20), width(0.4, 2.0), weight(0.05, 1.0), sign(0, 1);
-  Model m;
-  m.bias = 0.25;
-  for (int i = 0; i < 300; ++i)
-    m.add({pos(rng), pos(rng), pos(rng)}, width(rng), (sign(rng) < 0.5 ? -1 : 1) * weight(rng));
-  m.input.bounds = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(20)};
-  m.input.range = {-2, 2};
-  return m;
-}
+using test::random_model;
 
 // Random points, plus every leaf's corners and face centres (where the cell lists change).
 std::vector<Eigen::Vector3d> probe_points(const Octree& octree, unsigned seed) {
