@@ -8,6 +8,7 @@
 #include "reference/rbf/rbf_model.h"
 #include "reference/rbf/rbf_scene.h"
 #include "reference/rbf/render_frame.h"
+#include "tests/rbf/octree_probes.h"
 #include "tests/rbf/synthetic.h"
 
 #include <gtest/gtest.h>
@@ -22,6 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using test::probe_points;
 using test::random_model;
 
 double abs_weight_sum(const Model& m) {
@@ -57,21 +59,7 @@ TEST(RbfAccel, FloatBatchesEqualTheFullSumWithinTheEpsilonBound) {
   s.max_rbfs_per_cell = 24;
   const Octree octree(model, s);
   ASSERT_GT(octree.leaf_count(), 8);
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<double> pos(0, 20);
-  std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < 1000; ++i) pts.push_back({pos(rng), pos(rng), pos(rng)});
-  for (const OctreeCell& c : octree.cells()) {
-    if (!c.leaf()) continue;
-    for (int k = 0; k < 8; ++k)
-      pts.push_back({(k & 1) ? c.hi.x() : c.lo.x(), (k & 2) ? c.hi.y() : c.lo.y(), (k & 4) ? c.hi.z() : c.lo.z()});
-    for (int a = 0; a < 3; ++a)
-      for (double side : {c.lo[a], c.hi[a]}) {
-        Eigen::Vector3d p = c.origin;
-        p[a] = side;
-        pts.push_back(p);
-      }
-  }
+  const std::vector<Eigen::Vector3d> pts = probe_points(octree, 4, 1000);
   const RbfArrays& r = octree.rbfs();
   const double rounding = 1e-6 * abs_weight_sum(model);
   for (const Eigen::Vector3d& x : pts) {

@@ -1,6 +1,7 @@
 // The octree of accelerated/rbf (seed paper §5) against the full sum of rbf_model.h.
 #include "accelerated/rbf/octree.h"
 #include "accelerated/rbf/gaussian_batch.h"
+#include "tests/rbf/octree_probes.h"
 #include "tests/rbf/synthetic.h"
 
 #include <gtest/gtest.h>
@@ -12,29 +13,8 @@
 namespace fcv::rbf {
 namespace {
 
+using test::probe_points;
 using test::random_model;
-
-// Random points, plus every leaf's corners and face centres (where the cell lists change).
-std::vector<Eigen::Vector3d> probe_points(const Octree& octree, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> pos(0, 20);
-  std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < 2000; ++i) pts.push_back({pos(rng), pos(rng), pos(rng)});
-  for (const OctreeCell& c : octree.cells()) {
-    if (!c.leaf()) continue;
-    const Eigen::Vector3d mid = 0.5 * (c.lo + c.hi);
-    for (int k = 0; k < 8; ++k)
-      pts.push_back({(k & 1) ? c.hi.x() : c.lo.x(), (k & 2) ? c.hi.y() : c.lo.y(), (k & 4) ? c.hi.z() : c.lo.z()});
-    for (int a = 0; a < 3; ++a) {
-      Eigen::Vector3d lo = mid, hi = mid;
-      lo[a] = c.lo[a];
-      hi[a] = c.hi[a];
-      pts.push_back(lo);
-      pts.push_back(hi);
-    }
-  }
-  return pts;
-}
 
 TEST(RbfOctree, EqualsFullSumWithinEpsilonBound) {
   const Model model = random_model(7);
@@ -45,7 +25,7 @@ TEST(RbfOctree, EqualsFullSumWithinEpsilonBound) {
   EXPECT_GT(octree.leaf_count(), 8);
   EXPECT_LT(octree.max_rbfs_per_cell(), model.size());
   EXPECT_DOUBLE_EQ(octree.epsilon(), 4e-3);  // relative to the range [-2, 2]
-  for (const Eigen::Vector3d& x : probe_points(octree, 11)) {
+  for (const Eigen::Vector3d& x : probe_points(octree, 11, 2000)) {
     const OctreeCell& leaf = octree.cells()[std::size_t(octree.leaf_of(x))];
     // Each RBF not in the cell's list contributes |w φ| ≤ ε there (its radius does not reach the cell).
     const double bound = double(model.size() - leaf.listed) * octree.epsilon();
@@ -68,7 +48,7 @@ TEST(RbfOctree, TotalBoundKeepsTheErrorBelowEpsilon) {
   s.total_bound = true;
   const Octree total(model, s);
   double worst_per_rbf = 0, worst_total = 0;
-  for (const Eigen::Vector3d& x : probe_points(total, 3)) {
+  for (const Eigen::Vector3d& x : probe_points(total, 3, 2000)) {
     worst_total = std::max(worst_total, std::abs(total.evaluate(x) - model.evaluate(x)));
     worst_per_rbf = std::max(worst_per_rbf, std::abs(per_rbf.evaluate(x) - model.evaluate(x)));
   }
@@ -89,7 +69,7 @@ TEST(RbfOctree, CornerErrorCorrectionReducesTruncationError) {
   const Octree corrected(model, s);
   EXPECT_EQ(corrected.max_rbfs_per_cell(), 12u);
   double err_plain = 0, err_corrected = 0;
-  for (const Eigen::Vector3d& x : probe_points(plain, 5)) {
+  for (const Eigen::Vector3d& x : probe_points(plain, 5, 2000)) {
     const double f = model.evaluate(x);
     err_plain += std::abs(plain.evaluate(x) - f);
     err_corrected += std::abs(corrected.evaluate(x) - f);
