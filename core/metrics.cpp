@@ -10,6 +10,7 @@
 namespace fcv {
 
 double psnr_from_rmse(double rmse) {
+  if (std::isnan(rmse)) return rmse;  // a NaN error is no error-free image
   return rmse > 0 ? 20.0 * std::log10(1.0 / rmse) : std::numeric_limits<double>::infinity();
 }
 
@@ -84,7 +85,7 @@ ImageError compare_images(const Image& reference, const Image& test) {
     for (int c = 0; c < 3; ++c) {
       const double d = double(reference.pixels[p * 4 + c]) - double(test.pixels[p * 4 + c]);
       sum += d * d;
-      mx = std::max(mx, std::abs(d));
+      mx = std::isnan(d) || std::isnan(mx) ? NAN : std::max(mx, std::abs(d));  // std::max drops a NaN
     }
   e.rmse = std::sqrt(sum / double(n * 3));
   e.psnr_db = psnr_from_rmse(e.rmse);

@@ -1,5 +1,7 @@
 #include "core/scene.h"
 
+#include "core/registry.h"
+
 #include "core/error.h"
 
 namespace fcv {
@@ -77,7 +79,11 @@ Scene Scene::parse(const nlohmann::json& j, const std::filesystem::path& file) {
     s.width = int(size[0]);
     s.height = int(size[1]);
   }
-  s.reference = f.string("reference", std::string("reference"));
+  // The default reference is the one of the scene's mode (core/registry.h) when the technique is
+  // registered in this program; an unregistered technique is reported when a variant is looked up.
+  std::string default_reference = "reference";
+  if (const TechniqueInfo* t = TechniqueRegistry::find(s.technique)) default_reference = t->mode_of(j, file.string()).reference;
+  s.reference = f.string("reference", default_reference);
   if (f.has("budget")) {
     const JsonFields b = f.child("budget");
     for (auto it = b.json().begin(); it != b.json().end(); ++it) b.number(it.key());  // every budget entry is a number

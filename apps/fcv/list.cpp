@@ -15,10 +15,13 @@ namespace {
 
 nlohmann::json list_techniques() {
   nlohmann::json out = nlohmann::json::array();
-  for (const auto& t : techniques()) {
+  for (const auto& t : TechniqueRegistry::all()) {  // registered from each technique's folder
     nlohmann::json variants = nlohmann::json::array();
     for (const auto* v : VariantRegistry::of(t.name)) variants.push_back(v->name);
-    out.push_back({{"name", t.name}, {"description", t.description}, {"variants", variants}});
+    if (variants.empty()) continue;  // nothing to run yet
+    nlohmann::json j = t.to_json();
+    j["variants"] = variants;
+    out.push_back(j);
   }
   return out;
 }
@@ -26,7 +29,7 @@ nlohmann::json list_techniques() {
 nlohmann::json list_variants() {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& v : VariantRegistry::all())
-    out.push_back({{"technique", v.technique}, {"name", v.name}, {"peer", v.peer}, {"description", v.description}});
+    out.push_back({{"technique", v.technique}, {"name", v.name}, {"peer", v.peer}, {"modes", v.modes}, {"description", v.description}});
   return out;
 }
 

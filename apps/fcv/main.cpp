@@ -1,9 +1,12 @@
 // The fcv command: one executable, subcommands registered by the files beside this one.
-// Exit status (CONTRACT.md): 0 success, 1 a check failed, 2 bad usage or bad input.
+// Exit status (docs/CONTRACT.md): 0 success, 1 a check failed (error budget, regression), 2 bad
+// usage or bad input, 3 an internal failure (a variant or library threw something other than
+// InputError: a bug to report, not the user's input).
 #include "apps/fcv/command.h"
 #include "core/error.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <vector>
 
@@ -52,9 +55,12 @@ int main(int argc, char** argv) {
   } catch (const fcv::CheckFailed& e) {
     std::cerr << "fcv: check failed: " << e.what() << "\n";
     return 1;
-  } catch (const std::exception& e) {
+  } catch (const std::filesystem::filesystem_error& e) {  // a file that cannot be read or written
     std::cerr << "fcv: error: " << e.what() << "\n";
     return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "fcv: internal error: " << e.what() << "\n";
+    return 3;
   }
   return fcv::command_exit_code();
 }

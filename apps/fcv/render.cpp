@@ -51,7 +51,11 @@ void run_render(RenderOptions o) {
   CaseResult result = run_case(c, settings);
 
   const nlohmann::json& record = result.records.back();  // the variant's (the reference when it is the only one)
-  if (record["failed"].get<bool>()) throw std::runtime_error(record["message"].get<std::string>());
+  if (record["failed"].get<bool>()) {
+    const std::string message = record["message"].get<std::string>();
+    if (record.value("failure", std::string()) == "input") throw InputError(message);
+    throw std::runtime_error(message);  // an internal failure: exit 3
+  }
   std::cerr << "fcv render: " << c.scene.technique << "/" << o.variant;
   if (result.images.count(o.variant)) std::cerr << " " << c.scene.width << "x" << c.scene.height;
   std::cerr << " in " << record["time_ms"]["median"].get<double>() << " ms\n";
@@ -61,6 +65,13 @@ void run_render(RenderOptions o) {
     write_image(it->second, o.out);
   }
   if (!o.metrics.empty()) write_text_atomically(o.metrics, record.dump(2) + "\n");
+  if (!record["within_budget"].get<bool>()) {  // the record, if asked for, is written: it says why
+    std::string why;
+    for (const auto& v : record.value("budget_violations", nlohmann::json::array())) why += (why.empty() ? "" : "; ") + v.get<std::string>();
+    const std::string message = c.scene.technique + "/" + o.variant + " is over its budget: " + why;
+    if (o.metrics.empty()) std::cerr << "fcv render: warning: " << message << "\n";  // a plain render still writes its image
+    else throw CheckFailed(message);
+  }
 }
 
 CommandRegistrar reg(40, [](CLI::App& app) {

@@ -2,6 +2,7 @@
 
 #include "bench/runner/error_metrics.h"
 #include "bench/runner/timing.h"
+#include "core/error.h"
 #include "core/registry.h"
 
 #include <cctype>
@@ -28,6 +29,7 @@ struct Slot {
   double warmup_ms = 0;
   std::vector<double> samples;
   std::string failure;         // non-empty once it threw
+  bool bad_input = false;      // it threw InputError (a bad scene or data), not an internal failure
   bool ok() const { return failure.empty(); }
 };
 
@@ -47,6 +49,9 @@ void guarded(Slot& s, F&& f) {
   if (!s.ok()) return;
   try {
     f();
+  } catch (const InputError& e) {
+    s.failure = e.what();
+    s.bad_input = true;
   } catch (...) {
     s.failure = what_of(std::current_exception());
     if (s.failure.empty()) s.failure = "failed";
@@ -89,8 +94,9 @@ void write_images(const Case& c, const std::vector<Slot>& slots, const std::file
 }  // namespace
 
 CaseResult run_case(const Case& c, const CaseRunSettings& settings) {
-  const CaseContext context = case_context(c);
-  const RenderSettings rs{settings.threads};
+  const int threads = c.threads.value_or(settings.threads);
+  const CaseContext context = case_context(c, threads);
+  const RenderSettings rs{threads};
   CaseRunSettings case_settings = settings;
   if (c.repeat) case_settings.repeat = std::min(case_settings.repeat, *c.repeat);
   std::vector<Slot> slots(c.variants.size());
@@ -101,10 +107,14 @@ CaseResult run_case(const Case& c, const CaseRunSettings& settings) {
   Slot& reference = slots.front();  // Case::variants starts with the reference
   if (!reference.ok())
     for (std::size_t i = 1; i < slots.size(); ++i)
-      if (slots[i].ok()) slots[i].failure = "the reference '" + reference.name + "' failed: " + reference.failure;
+      if (slots[i].ok()) {
+        slots[i].failure = "the reference '" + reference.name + "' failed: " + reference.failure;
+        slots[i].bad_input = reference.bad_input;
+      }
 
-  std::vector<nlohmann::json> errors(slots.size());
-  for (std::size_t i = 1; i < slots.size(); ++i) guarded(slots[i], [&] { errors[i] = error_between(reference.first, slots[i].first); });
+  std::vector<std::optional<ErrorResult>> errors(slots.size());
+  for (std::size_t i = 1; i < slots.size(); ++i)
+    guarded(slots[i], [&] { errors[i] = compare_outputs(reference.first, slots[i].first, context.outputs); });
   time_rounds(slots, case_settings);
   if (!settings.images_dir.empty()) write_images(c, slots, settings.images_dir);
 
@@ -112,7 +122,7 @@ CaseResult run_case(const Case& c, const CaseRunSettings& settings) {
   for (std::size_t i = 0; i < slots.size(); ++i) {
     Slot& s = slots[i];
     if (!s.ok()) {
-      result.records.push_back(failed_record(context, s.name, s.peer, s.failure));
+      result.records.push_back(failed_record(context, s.name, s.peer, s.failure, s.bad_input));
       continue;
     }
     Measurement m;
@@ -121,10 +131,13 @@ CaseResult run_case(const Case& c, const CaseRunSettings& settings) {
     m.time = time_stats(s.samples);
     m.warmup_ms = s.warmup_ms;
     m.error = errors[i];
+    m.nonfinite = nonfinite_values(s.first);
     guarded(s, [&] { m.model_bytes = s.variant->model_bytes(); });
     m.counters = s.first.counters;
     m.details = s.first.details;
-    result.records.push_back(s.ok() ? measured_record(context, m) : failed_record(context, s.name, s.peer, s.failure));
+    m.code_path = s.first.code_path;
+    m.fallback = s.first.fallback;
+    result.records.push_back(s.ok() ? measured_record(context, m) : failed_record(context, s.name, s.peer, s.failure, s.bad_input));
     if (s.ok() && !s.first.image.pixels.empty()) result.images[s.name] = std::move(s.first.image);
   }
   return result;

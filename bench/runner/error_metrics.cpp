@@ -1,7 +1,6 @@
 #include "bench/runner/error_metrics.h"
 
 #include "core/error.h"
-#include "core/metrics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +9,13 @@
 namespace fcv {
 
 const std::vector<std::string>& error_metric_names() {
-  static const std::vector<std::string> names = {"rmse", "psnr_db", "ssim", "max_abs", "rms_rel", "max_rel", "mean_rel"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const auto& k : output_kinds())
+      for (const auto& m : k.metrics)
+        if (std::find(v.begin(), v.end(), m.name) == v.end()) v.push_back(m.name);
+    return v;
+  }();
   return names;
 }
 
@@ -20,34 +25,48 @@ std::string error_metric_list() {
   return s;
 }
 
-namespace {
-
-nlohmann::json image_error(const Image& reference, const Image& test) {
-  const ImageError e = compare_images(reference, test);
-  return {{"rmse", e.rmse},
-          {"psnr_db", std::isfinite(e.psnr_db) ? std::min(e.psnr_db, kPsnrIdentical) : kPsnrIdentical},
-          {"ssim", e.ssim},
-          {"max_abs", e.max_abs}};
+void ErrorResult::write_to(nlohmann::json& record) const {
+  nlohmann::json e = nlohmann::json::object();
+  for (auto it = values.begin(); it != values.end(); ++it)
+    e[it.key()] = it.value().is_number_float() && !std::isfinite(it.value().get<double>()) ? nlohmann::json() : it.value();
+  if (nonfinite.count) e["nonfinite"] = {{"count", nonfinite.count}, {"first", nonfinite.first}};
+  record["error"] = e;
+  if (!kind) return;
+  record["output"] = kind->name;
+  nlohmann::json meta = nlohmann::json::object();
+  for (const auto& m : kind->metrics) meta[m.name] = m.to_json();
+  record["metrics"] = meta;
+  record["primary_metric"] = kind->primary_metric;
 }
 
-nlohmann::json field_error(const std::vector<double>& reference, const std::vector<double>& test) {
-  if (reference.size() != test.size())
-    throw InputError("field error: the variant produced " + std::to_string(test.size()) + " values, the reference " +
-                     std::to_string(reference.size()));
-  double lo = INFINITY, hi = -INFINITY, sum_sq = 0, sum_abs = 0, max_abs = 0;
-  for (std::size_t i = 0; i < reference.size(); ++i) {
-    lo = std::min(lo, reference[i]);
-    hi = std::max(hi, reference[i]);
-    const double d = std::abs(test[i] - reference[i]);
-    sum_sq += d * d;
-    sum_abs += d;
-    max_abs = std::max(max_abs, d);
+ErrorResult compare_outputs(const RenderOutput& reference, const RenderOutput& test, const std::vector<std::string>& outputs) {
+  std::vector<const OutputKind*> candidates;
+  if (outputs.empty()) {
+    for (const auto& k : output_kinds()) candidates.push_back(&k);
+  } else {
+    for (const auto& name : outputs)
+      if (const OutputKind* k = find_output_kind(name)) candidates.push_back(k);
+      else throw std::logic_error("unknown output kind '" + name + "'");
   }
-  const double rmse = reference.empty() ? 0 : std::sqrt(sum_sq / double(reference.size()));
-  const double range = hi > lo ? hi - lo : 1.0;
-  const double mean_abs = reference.empty() ? 0 : sum_abs / double(reference.size());
-  return {{"rms_rel", rmse / range}, {"max_rel", max_abs / range}, {"mean_rel", mean_abs / range}, {"rmse", rmse}, {"max_abs", max_abs}};
+  for (const OutputKind* k : candidates) {
+    if (!k->present(reference)) continue;
+    if (!k->present(test)) throw InputError("error: the reference produced an output of kind '" + k->name + "', the variant none");
+    ErrorResult r;
+    r.kind = k;
+    r.values = k->error(reference, test);
+    r.nonfinite = nonfinite_values(test);
+    return r;
+  }
+  std::string names;
+  for (const auto* k : candidates) names += (names.empty() ? "" : ", ") + k->name;
+  throw InputError("error: the reference produced no output of a compared kind (" + names + ")");
 }
+
+nlohmann::json error_between(const RenderOutput& reference, const RenderOutput& test) {
+  return compare_outputs(reference, test).values;
+}
+
+namespace {
 
 std::string format_number(double x) {
   char buf[32];
@@ -57,27 +76,25 @@ std::string format_number(double x) {
 
 }  // namespace
 
-nlohmann::json error_between(const RenderOutput& reference, const RenderOutput& test) {
-  if (!reference.field.empty() || !test.field.empty()) return field_error(reference.field, test.field);
-  if (reference.image.pixels.empty()) throw InputError("error: the reference produced neither an image nor a field");
-  if (test.image.pixels.empty()) throw InputError("error: the variant produced no image");
-  if (reference.image.width != test.image.width || reference.image.height != test.image.height)
-    throw InputError("error: the variant's image is " + std::to_string(test.image.width) + "x" +
-                     std::to_string(test.image.height) + ", the reference's " + std::to_string(reference.image.width) +
-                     "x" + std::to_string(reference.image.height));
-  return image_error(reference.image, test.image);
-}
-
 std::vector<std::string> budget_violations(const nlohmann::json& error, const nlohmann::json& budget) {
   std::vector<std::string> out;
   if (!error.is_object()) return out;
+  if (error.contains("nonfinite") && error["nonfinite"].is_object())
+    out.push_back(std::to_string(error["nonfinite"].value("count", std::size_t(0))) + " non-finite output values (first: " +
+                  error["nonfinite"].value("first", std::string("?")) + ")");
   for (auto it = budget.begin(); it != budget.end(); ++it) {
     const std::string& key = it.key();
     if (key.size() < 5 || !it.value().is_number()) continue;
     const bool is_min = key.ends_with("_min");
     const std::string metric = key.substr(0, key.size() - 4);
-    if (!error.contains(metric) || !error[metric].is_number()) continue;
-    const double value = error[metric].get<double>(), limit = it.value().get<double>();
+    if (!error.contains(metric)) continue;
+    const nlohmann::json& v = error[metric];
+    const double limit = it.value().get<double>();
+    if (!v.is_number() || std::isnan(v.get<double>())) {  // NaN is written as null: never within a bound
+      out.push_back(metric + " is not a number (" + key + " " + format_number(limit) + ")");
+      continue;
+    }
+    const double value = v.get<double>();
     if (is_min ? value < limit : value > limit)
       out.push_back(metric + " " + format_number(value) + (is_min ? " < " : " > ") + key + " " + format_number(limit));
   }

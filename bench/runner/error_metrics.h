@@ -1,9 +1,8 @@
-// Error of a variant's output against the reference's (CONTRACT.md "Result files"), as the
-// JSON object of a result record, and the error budget check.
-//  - images: rmse, psnr_db (999 for identical images), ssim, max_abs (core/metrics.h);
-//  - fields (RBF, RenderOutput::field): rms_rel, max_rel and mean_rel (mean |error|), relative
-//    to the value range of the reference field, plus rmse and max_abs in the field's units.
+// Error of a variant's output against the reference's (CONTRACT.md "Result files"), on one of
+// the output kinds of bench/runner/output_kinds.h, and the error budget check.
+// Non-finite output values never pass: a record with any carries "nonfinite" and fails.
 #pragma once
+#include "bench/runner/output_kinds.h"
 #include "core/registry.h"
 
 #include <nlohmann/json.hpp>
@@ -13,18 +12,31 @@
 
 namespace fcv {
 
-// Every metric name an error object may hold (budget keys are "<metric>_min" / "<metric>_max").
+// Every metric name an error object may hold, over all output kinds (budget keys are
+// "<metric>_min" / "<metric>_max").
 const std::vector<std::string>& error_metric_names();
 std::string error_metric_list();
 
-// Throws InputError when the outputs cannot be compared (no image, sizes differ).
+struct ErrorResult {
+  const OutputKind* kind = nullptr;
+  nlohmann::json values;           // metric name -> value; a NaN value is written as null
+  NonFinite nonfinite;             // in the variant's output
+  // The record's fields: "error" (values, plus "nonfinite" when there are any), "output",
+  // "metrics" (each metric's unit and direction) and "primary_metric".
+  void write_to(nlohmann::json& record) const;
+};
+
+// Compares on the first kind of `outputs` (the scene mode's list, core/registry.h ModeInfo;
+// empty = output_kinds() order) that the reference's output holds. Throws InputError when the
+// outputs cannot be compared (no output of that kind, sizes differ).
+ErrorResult compare_outputs(const RenderOutput& reference, const RenderOutput& test, const std::vector<std::string>& outputs = {});
+// compare_outputs(...).values
 nlohmann::json error_between(const RenderOutput& reference, const RenderOutput& test);
 
 // Budget entries whose metric is in `error` and is violated, as messages
-// ("psnr_db 24.1 < psnr_db_min 30"); entries for metrics the error lacks are not checked.
+// ("psnr_db 24.1 < psnr_db_min 30"). A metric that is null or not finite (NaN written as null)
+// violates every bound on it; entries for metrics the error lacks are not checked. An error with
+// "nonfinite" violates the budget whatever its entries.
 std::vector<std::string> budget_violations(const nlohmann::json& error, const nlohmann::json& budget);
-
-// PSNR as written to JSON: 999 stands for identical images (+inf).
-constexpr double kPsnrIdentical = 999;
 
 }  // namespace fcv

@@ -1,6 +1,7 @@
 // Result records (CONTRACT.md "Result files"): the one place that builds them, used by
 // `fcv run` (every case x variant) and `fcv render --metrics` (one record).
 #pragma once
+#include "bench/runner/error_metrics.h"
 #include "bench/runner/suite.h"
 #include "bench/runner/timing.h"
 
@@ -20,24 +21,33 @@ struct CaseContext {
   nlohmann::json params;                        // the scene document the case renders
   nlohmann::json budget = nlohmann::json::object();
   std::optional<SweepPoint> sweep;
+  std::vector<std::string> outputs;             // the output kinds the scene's mode compares (ModeInfo::outputs)
+  bool allow_fallback = false;                  // the scene's "allow_fallback": a variant may run another path
+  int threads = 0;                              // the resolved thread count the case runs with
 };
 
-CaseContext case_context(const Case& c);
+// `threads`: the thread count the case runs with (0 = all cores).
+CaseContext case_context(const Case& c, int threads);
 
 struct Measurement {
   std::string variant;
   bool peer = false;
   TimeStats time;
   double warmup_ms = 0;                         // the first frame, not in `time`
-  nlohmann::json error;                         // error_between(), null for the reference
+  std::optional<ErrorResult> error;             // against the reference; none for the reference itself
+  NonFinite nonfinite;                          // in the variant's own output (the reference's too)
   std::size_t model_bytes = 0;
   std::map<std::string, double> counters;
   nlohmann::json details;                       // RenderOutput::details; written only when not null
+  std::string code_path, fallback;              // RenderOutput::code_path / fallback
 };
 
-// A measured record; within_budget from the error and the case's budget.
+// A measured record; within_budget from the error and the case's budget, non-finite output
+// values and fallbacks (unless the case allows them).
 nlohmann::json measured_record(const CaseContext& c, const Measurement& m);
-// A variant that threw (or whose reference threw): "failed": true, "message", not within budget.
-nlohmann::json failed_record(const CaseContext& c, const std::string& variant, bool peer, const std::string& message);
+// A variant that threw (or whose reference threw): "failed": true, "message", "failure": "input"
+// (InputError: bad scene or data) or "internal", not within budget.
+nlohmann::json failed_record(const CaseContext& c, const std::string& variant, bool peer, const std::string& message,
+                             bool bad_input = false);
 
 }  // namespace fcv

@@ -3,6 +3,7 @@
 #include "bench/runner/case_runner.h"
 #include "bench/runner/machine.h"
 #include "bench/runner/progress.h"
+#include "core/registry.h"
 
 #include <chrono>
 #include <ctime>
@@ -53,6 +54,13 @@ nlohmann::json run_suite(const Suite& suite, const RunOptions& options) {
       {"settings", {{"repeat", settings.repeat}, {"max_seconds_per_case", settings.max_seconds}, {"threads", options.threads}}},
       {"records", nlohmann::json::array()},
   };
+  if (!suite.kind.empty()) results["kind"] = suite.kind;
+  // The descriptor of each technique in the suite (core/registry.h): modes, report counters and
+  // report section, so the report needs no knowledge of its own about a technique.
+  nlohmann::json techniques = nlohmann::json::object();
+  for (const Case& c : suite.cases)
+    if (const TechniqueInfo* t = TechniqueRegistry::find(c.scene.technique)) techniques[t->name] = t->to_json();
+  results["techniques"] = techniques;
   Progress progress(options.progress, suite.cases.size());
   for (std::size_t i = 0; i < suite.cases.size(); ++i) {
     const Case& c = suite.cases[i];

@@ -107,14 +107,22 @@ std::pair<nlohmann::json, std::filesystem::path> case_scene_source(const JsonFie
   return {read_json_file(p), p};
 }
 
-std::vector<std::string> case_variants(const JsonFields& c, const std::string& technique, const std::string& reference) {
+// The mode a case's scene renders (core/registry.h); empty when the technique is not registered
+// in this program (then "all" finds no variants and the variant lookup names the technique).
+std::string mode_of_scene(const nlohmann::json& scene_json, const std::string& technique, const std::string& file) {
+  const TechniqueInfo* t = TechniqueRegistry::find(technique);
+  return t ? t->mode_of(scene_json, file).name : std::string();
+}
+
+std::vector<std::string> case_variants(const JsonFields& c, const std::string& technique, const std::string& mode,
+                                       const std::string& reference) {
   std::vector<std::string> names{reference};
   auto add = [&](const std::string& n) {
     if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
   };
   const nlohmann::json v = c.has("variants") ? c.json().at("variants") : nlohmann::json("all");
   if (v.is_string() && v.get<std::string>() == "all") {
-    for (const auto* info : VariantRegistry::of(technique)) add(info->name);
+    for (const auto* info : VariantRegistry::of(technique, mode)) add(info->name);  // those that render the mode
   } else if (v.is_array()) {
     for (const auto& n : v) {
       if (!n.is_string()) c.fail("variants", "expected variant names, got " + n.dump());
@@ -126,45 +134,96 @@ std::vector<std::string> case_variants(const JsonFields& c, const std::string& t
   return names;
 }
 
+// "budget_from_sweep": {"max_rel_max": 1.0} sets each point's budget key to factor x the sweep value.
+void apply_budget_from_sweep(const JsonFields& c, nlohmann::json& budget, double value) {
+  if (!c.has("budget_from_sweep")) return;
+  const JsonFields b = c.child("budget_from_sweep");
+  for (auto it = b.json().begin(); it != b.json().end(); ++it) {
+    if (!is_budget_key(it.key())) b.fail(it.key(), "expected <metric>_min or <metric>_max with a metric of: " + error_metric_list());
+    if (!it.value().is_number()) b.fail(it.key(), "expected a factor (number) that multiplies the sweep value");
+    budget[it.key()] = it.value().get<double>() * value;
+  }
+}
+
 Case make_case(const std::string& name, const nlohmann::json& scene_json, const std::filesystem::path& scene_file,
-               const JsonFields& c, const std::string& reference, const std::vector<std::string>& variants) {
+               const JsonFields& c, const std::string& reference, const std::vector<std::string>& variants,
+               std::optional<double> sweep_value) {
   Case k;
   k.name = name;
   k.scene = Scene::parse(scene_json, scene_file);
   k.reference = reference;
   k.variants = variants;
   k.budget = c.has("budget") ? c.json().at("budget") : k.scene.budget;
+  if (!k.budget.is_object()) c.fail("budget", "expected an object of <metric>_min / <metric>_max entries");
+  if (sweep_value) apply_budget_from_sweep(c, k.budget, *sweep_value);
   check_budget(c, k.budget);
   k.scene.budget = k.budget;
   k.scene.json["budget"] = k.budget;
   if (c.has("repeat")) k.repeat = int(c.integer("repeat", std::nullopt, 0, 100000));
+  k.count_instructions = c.boolean("count_instructions", false);
   return k;
 }
 
-}  // namespace
+// "threads": [1, 0] runs the case once per thread count: "<name>@1t", "<name>@all" (0 = all cores).
+std::vector<Case> per_thread_count(const JsonFields& c, Case k) {
+  if (!c.has("threads")) return {std::move(k)};
+  const auto& t = c.json().at("threads");
+  if (!t.is_array() || t.empty()) c.fail("threads", "expected an array of thread counts, e.g. [1, 0] (0 = all cores)");
+  std::vector<Case> out;
+  for (const auto& n : t) {
+    if (!n.is_number_integer() || n.get<long>() < 0 || n.get<long>() > 4096)
+      c.fail("threads", "expected thread counts in [0, 4096] (0 = all cores), got " + n.dump());
+    Case x = k;
+    x.threads = int(n.get<long>());
+    x.name = k.name + "@" + (*x.threads == 0 ? std::string("all") : std::to_string(*x.threads) + "t");
+    if (x.sweep) x.sweep->group += "@" + (*x.threads == 0 ? std::string("all") : std::to_string(*x.threads) + "t");
+    out.push_back(std::move(x));
+  }
+  return out;
+}
 
-Suite parse_suite(const nlohmann::json& j, const std::filesystem::path& file) {
+// {"include": "rbf"} or {"include": "rbf", "cases": ["name", ...]}: the cases of another suite
+// (a name in bench/suites or a path relative to this suite), all or those named (a sweep by its
+// name), as that suite defines them.
+void include_cases(const JsonFields& c, const std::filesystem::path& file, std::vector<std::filesystem::path>& stack,
+                   std::vector<Case>& out);
+
+Suite parse_suite_file(const nlohmann::json& j, const std::filesystem::path& file, std::vector<std::filesystem::path>& stack) {
   const JsonFields f(j, file.string());
   if (!j.is_object()) throw InputError(file.string() + ": expected a suite object with \"cases\"");
-  f.warn_unknown({"name", "description", "repeat", "max_seconds_per_case", "cases"});
+  f.warn_unknown({"name", "description", "repeat", "max_seconds_per_case", "cases", "kind"});
   Suite s;
   s.file = file;
   s.name = f.string("name", file.stem().string());
   s.description = f.string("description", "");
+  s.kind = f.string("kind", "");
   s.repeat = int(f.integer("repeat", 5, 0, 100000));
   s.max_seconds_per_case = f.number("max_seconds_per_case", 10.0, 0.0);
   const auto cases = f.array("cases");
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const JsonFields& c = cases[i];
-    c.warn_unknown({"name", "scene", "override", "variants", "reference", "budget", "sweep", "description", "repeat"});
+    if (c.has("include")) {
+      c.warn_unknown({"include", "cases", "description"});
+      include_cases(c, file, stack, s.cases);
+      continue;
+    }
+    c.warn_unknown({"name", "scene", "override", "variants", "reference", "budget", "budget_from_sweep", "sweep", "description",
+                    "repeat", "threads", "count_instructions"});
     const std::string name = c.string("name");
     auto [scene_json, scene_file] = case_scene_source(c, file);
     if (c.has("override")) apply_override(scene_json, c.child("override").json());
-    const std::string technique = JsonFields(scene_json, scene_file.string()).string("technique");
-    const std::string reference = c.string("reference", JsonFields(scene_json, scene_file.string()).string("reference", std::string("reference")));
-    const auto variants = case_variants(c, technique, reference);
+    const JsonFields scene_fields(scene_json, scene_file.string());
+    const std::string technique = scene_fields.string("technique");
+    const std::string mode = mode_of_scene(scene_json, technique, scene_file.string());
+    const std::string reference = c.string("reference", scene_fields.string("reference", [&] {
+      const TechniqueInfo* t = TechniqueRegistry::find(technique);
+      return t ? t->mode_of(scene_json, scene_file.string()).reference : std::string("reference");
+    }()));
+    const auto variants = case_variants(c, technique, mode, reference);
+    if (c.has("budget_from_sweep") && !c.has("sweep")) c.fail("budget_from_sweep", "only a sweep case can set its budget from the sweep value");
     if (!c.has("sweep")) {
-      s.cases.push_back(make_case(name, scene_json, scene_file, c, reference, variants));
+      for (auto& k : per_thread_count(c, make_case(name, scene_json, scene_file, c, reference, variants, std::nullopt)))
+        s.cases.push_back(std::move(k));
       continue;
     }
     const JsonFields sweep = c.child("sweep");
@@ -174,15 +233,59 @@ Suite parse_suite(const nlohmann::json& j, const std::filesystem::path& file) {
       nlohmann::json point = scene_json;
       const bool integral = value == std::floor(value) && std::abs(value) < 1e15;
       set_json_path(point, field, integral ? nlohmann::json(long(value)) : nlohmann::json(value));
-      Case k = make_case(sweep_case_name(name, value), point, scene_file, c, reference, variants);
+      Case k = make_case(sweep_case_name(name, value), point, scene_file, c, reference, variants, value);
       k.sweep = SweepPoint{name, field, value};
-      s.cases.push_back(std::move(k));
+      for (auto& x : per_thread_count(c, std::move(k))) s.cases.push_back(std::move(x));
     }
   }
   for (std::size_t a = 0; a < s.cases.size(); ++a)
     for (std::size_t b = a + 1; b < s.cases.size(); ++b)
       if (s.cases[a].name == s.cases[b].name) fail_input(file.string(), "cases: two cases named '" + s.cases[a].name + "'");
   return s;
+}
+
+void include_cases(const JsonFields& c, const std::filesystem::path& file, std::vector<std::filesystem::path>& stack,
+                   std::vector<Case>& out) {
+  const std::string what = c.string("include");
+  std::filesystem::path target = what;
+  if (target.extension() == ".json" && target.is_relative()) target = (file.has_parent_path() ? file.parent_path() : ".") / target;
+  if (target.extension() != ".json") {
+    const auto sibling = (file.has_parent_path() ? file.parent_path() : std::filesystem::path(".")) / (what + ".json");
+    target = std::filesystem::is_regular_file(sibling) ? sibling : find_suite_file(what);
+  }
+  if (!std::filesystem::is_regular_file(target)) c.fail("include", "no such suite file: " + target.string());
+  const auto canonical = std::filesystem::weakly_canonical(target);
+  for (const auto& f : stack)
+    if (f == canonical) c.fail("include", "suite '" + target.string() + "' includes itself (through " + stack.back().string() + ")");
+  stack.push_back(canonical);
+  const Suite included = parse_suite_file(read_json_file(target), target, stack);
+  stack.pop_back();
+  if (!c.has("cases")) {
+    out.insert(out.end(), included.cases.begin(), included.cases.end());
+    return;
+  }
+  const auto& names = c.json().at("cases");
+  if (!names.is_array() || names.empty()) c.fail("cases", "expected a non-empty array of case names of '" + what + "'");
+  for (const auto& n : names) {
+    if (!n.is_string()) c.fail("cases", "expected case names, got " + n.dump());
+    const std::string name = n.get<std::string>();
+    bool found = false;
+    for (const auto& k : included.cases) {
+      const std::string base = k.name.substr(0, k.name.find('@'));
+      if (k.name == name || base == name || (k.sweep && k.sweep->group == name)) {
+        out.push_back(k);
+        found = true;
+      }
+    }
+    if (!found) c.fail("cases", "suite '" + what + "' has no case named '" + name + "'");
+  }
+}
+
+}  // namespace
+
+Suite parse_suite(const nlohmann::json& j, const std::filesystem::path& file) {
+  std::vector<std::filesystem::path> stack{std::filesystem::weakly_canonical(file)};
+  return parse_suite_file(j, file, stack);
 }
 
 Suite load_suite(const std::filesystem::path& file) { return parse_suite(read_json_file(file), file); }

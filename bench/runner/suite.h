@@ -28,12 +28,15 @@ struct Case {
   nlohmann::json budget = nlohmann::json::object();  // the case's, else the scene's
   std::optional<SweepPoint> sweep;
   std::optional<int> repeat;           // caps the run's timed rounds for this case (0: the warm-up frame only)
+  std::optional<int> threads;          // the case's thread count (from "threads": [1, 0]); else the run's
+  bool count_instructions = false;     // also count each variant's instructions of one frame (bench/runner/instructions.h)
 };
 
 struct Suite {
   std::string name;
   std::filesystem::path file;
   std::string description;
+  std::string kind;                 // "growth": sweeps over a problem size (the report fits exponents); else empty
   int repeat = 5;                   // timed frames per variant (after one warm-up frame)
   double max_seconds_per_case = 10; // stop timing a case's variants after this much time (at least 1 frame each)
   std::vector<Case> cases;
