@@ -6,7 +6,13 @@
 //   test-noisy      the ramp plus a checkerboard of amplitude scene["test_noise"] (default 0.01)
 //   test-throws     throws from render()
 //   test-slow       the reference's image after sleeping scene["test_sleep_ms"] (default 2) ms
+//   test-nan        the ramp with NaN at pixel (3, 2) channel G and +inf at (5, 4) channel B
+//   test-fallback   the ramp, saying it fell back ("planted fallback") from its own path
+//   test-bad-input  throws InputError from prepare() (a bad scene)
+#include "core/error.h"
 #include "core/registry.h"
+
+#include <limits>
 
 #include <chrono>
 #include <stdexcept>
@@ -50,6 +56,31 @@ class RampVariant : public Variant {
   int width_ = 0, height_ = 0;
 };
 
+class NanVariant : public RampVariant {
+ public:
+  RenderOutput render() override {
+    RenderOutput out = RampVariant::render();
+    out.image.pixels[(std::size_t(2) * std::size_t(out.image.width) + 3) * 4 + 1] = std::numeric_limits<float>::quiet_NaN();
+    out.image.pixels[(std::size_t(4) * std::size_t(out.image.width) + 5) * 4 + 2] = std::numeric_limits<float>::infinity();
+    return out;
+  }
+};
+
+class FallbackVariant : public RampVariant {
+ public:
+  RenderOutput render() override {
+    RenderOutput out = RampVariant::render();
+    out.code_path = "cpu";
+    out.fallback = "planted fallback";
+    return out;
+  }
+};
+
+class BadInputVariant : public RampVariant {
+ public:
+  void prepare(const Scene& scene, const RenderSettings&) override { fail_input(scene.file.string() + ": test", "planted bad input"); }
+};
+
 class ThrowingVariant : public Variant {
  public:
   void prepare(const Scene&, const RenderSettings&) override {}
@@ -67,6 +98,12 @@ FCV_REGISTER_VARIANT(test_noisy, "twolevel", "test-noisy", "test only: the ramp 
                      [] { return std::make_unique<RampVariant>(0.0, true); });
 FCV_REGISTER_VARIANT(test_throws, "twolevel", "test-throws", "test only: throws", false,
                      [] { return std::make_unique<ThrowingVariant>(); });
+FCV_REGISTER_VARIANT(test_nan, "twolevel", "test-nan", "test only: the ramp with a NaN and an inf", false,
+                     [] { return std::make_unique<NanVariant>(); });
+FCV_REGISTER_VARIANT(test_fallback, "twolevel", "test-fallback", "test only: the ramp, from a fallback path", false,
+                     [] { return std::make_unique<FallbackVariant>(); });
+FCV_REGISTER_VARIANT(test_bad_input, "twolevel", "test-bad-input", "test only: InputError from prepare()", false,
+                     [] { return std::make_unique<BadInputVariant>(); });
 FCV_REGISTER_VARIANT(test_slow, "twolevel", "test-slow", "test only: sleeps, then the ramp", true,
                      [] { return std::make_unique<RampVariant>(0.0, false, true); });
 
