@@ -68,6 +68,9 @@ struct ConformanceCase {
   // with the budget the 2-thread output must meet against the 1-thread one; every other variant
   // must give bit-identical output.
   std::map<std::string, nlohmann::json> thread_tolerance;
+  // Variants that compute a related but different answer (a peer that interpolates the input
+  // data instead of evaluating the model), with their own budget against the reference.
+  std::map<std::string, nlohmann::json> variant_budget;
 };
 
 // One mode of a technique: the scene's "mode" value, the output kinds its records compare

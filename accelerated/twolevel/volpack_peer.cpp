@@ -7,6 +7,14 @@
 // VolPack is single-threaded, composites at volume resolution with 8-bit opacities and warps
 // to the image (TOOLCHAIN.md). Its depth order needs the viewing z mirrored (TOOLCHAIN.md,
 // "Peer pitfalls"): the view matrix below maps the viewing direction to +z.
+//
+// The peer is configured for speed as VolPack's users configure it, with the same thresholds
+// as `shearwarp-ert` so that the comparison is fair (issue 11): early ray termination at
+// kTerminationOpacity (VP_MAX_RAY_OPACITY defaults to 1.0, which never terminates a ray), and
+// VP_MIN_VOXEL_OPACITY at 0, the rule of the shear-warp's voxel lists (they keep every member
+// voxel of opacity > 0, voxel_lists.h; VolPack discards voxels of opacity <= the threshold, so
+// 0 keeps the same voxels; the manual's suggested 0.05 would skip voxels shearwarp-ert draws).
+// Both thresholds, read back from the context, go into the record's "details".
 #include "accelerated/twolevel/shearwarp_variant.h"
 #include "core/error.h"
 
@@ -16,6 +24,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <sstream>
+#include <string>
 
 namespace fcv::shearwarp {
 
@@ -27,6 +37,9 @@ struct VolPackVoxel {
   unsigned char member;   // 1 inside the object
 };
 constexpr int kNormalField = 0, kDensityField = 1, kMemberField = 2;
+// VP_MIN_VOXEL_OPACITY: voxels of opacity <= this are dropped at classification; 0 drops the
+// exactly transparent ones only, as the shear-warp's voxel lists do (voxel_lists.h).
+constexpr double kMinVoxelOpacity = 0.0;
 
 class VolPackPeer : public Variant {
  public:
@@ -67,6 +80,10 @@ class VolPackPeer : public Variant {
       x.normal = short(normal.isZero() ? vpNormalIndex(0, 0, 1) : vpNormalIndex(normal.x(), normal.y(), normal.z()));
     }
     vpc_ = vpCreateContext();
+    check(vpSetd(vpc_, VP_MAX_RAY_OPACITY, kTerminationOpacity), "VP_MAX_RAY_OPACITY");
+    check(vpSetd(vpc_, VP_MIN_VOXEL_OPACITY, kMinVoxelOpacity), "VP_MIN_VOXEL_OPACITY");
+    check(vpGetd(vpc_, VP_MAX_RAY_OPACITY, &max_ray_opacity_), "VP_MAX_RAY_OPACITY");
+    check(vpGetd(vpc_, VP_MIN_VOXEL_OPACITY, &min_voxel_opacity_), "VP_MIN_VOXEL_OPACITY");
     check(vpSetVolumeSize(vpc_, g.dims[0], g.dims[1], g.dims[2]), "vpSetVolumeSize");
     check(vpSetVoxelSize(vpc_, sizeof(VolPackVoxel), 3, 1, 2), "vpSetVoxelSize");
     check(vpSetVoxelField(vpc_, kNormalField, sizeof(short), offsetof(VolPackVoxel, normal), VP_NORM_MAX), "normal field");
@@ -117,6 +134,7 @@ class VolPackPeer : public Variant {
       }
     }
     out.counters["voxels"] = double(voxels_.size());
+    out.details = {{"max_ray_opacity", max_ray_opacity_}, {"min_voxel_opacity", min_voxel_opacity_}};
     return out;
   }
 
@@ -167,14 +185,22 @@ class VolPackPeer : public Variant {
   float shade_table_[VP_NORM_MAX + 1][3] = {};
   Eigen::Vector3d colour_{1, 1, 1};
   double lo_ = 0, span_ = 1;
+  double max_ray_opacity_ = 1, min_voxel_opacity_ = 0;  // as the context holds them
   vpContext* vpc_ = nullptr;
 };
 
+std::string description() {
+  std::ostringstream d;
+  d << "VolPack 1.0b3 shear-warp (Lacroute), pre-classified, single-threaded; early ray termination at opacity "
+    << kTerminationOpacity << " (VP_MAX_RAY_OPACITY, as shearwarp-ert), drops only fully transparent voxels "
+    << "(VP_MIN_VOXEL_OPACITY " << kMinVoxelOpacity << ", as the shear-warp); single-object DVR scenes only";
+  return d.str();
+}
+
 }  // namespace
 
-FCV_REGISTER_VARIANT(twolevel_volpack, "twolevel", "volpack",
-                     "VolPack 1.0b3 shear-warp (Lacroute), pre-classified, single-threaded; single-object DVR scenes only",
-                     true, [] { return std::make_unique<VolPackPeer>(); });
+FCV_REGISTER_VARIANT(twolevel_volpack, "twolevel", "volpack", description(), true,
+                     [] { return std::make_unique<VolPackPeer>(); });
 
 }  // namespace fcv::shearwarp
 

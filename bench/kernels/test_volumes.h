@@ -4,8 +4,22 @@
 #include "core/volume.h"
 
 #include <cmath>
+#include <map>
+#include <memory>
 
 namespace fcv::bench {
+
+// One `T` per key, made by make(key) on first use and kept for the process. Google Benchmark
+// calls a body several times while it sizes the iteration count: fixtures of 256^3 volumes are
+// built once instead of on every call (the setup is never in the timed loop either way).
+// The cache belongs to the type of `make`: pass a lambda, whose type is the call site's own.
+template <class T, class Key, class Make>
+const T& cached(const Key& key, Make make) {
+  static std::map<Key, std::unique_ptr<T>> cache;
+  auto& slot = cache[key];
+  if (!slot) slot = std::make_unique<T>(make(key));
+  return *slot;
+}
 
 // An n^3 Marschner-Lobb-like signal, values in [0, 1].
 inline Volume smooth_volume(int n) {

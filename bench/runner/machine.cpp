@@ -69,7 +69,8 @@ std::string git_commit() {
   const std::string git = "git -C '" + root + "' ";
   std::string commit = command_line_output(git + "rev-parse HEAD 2>/dev/null");
   if (commit.empty()) return "";
-  if (!command_line_output(git + "status --porcelain --untracked-files=no 2>/dev/null | head -1").empty()) commit += "-dirty";
+  // reports/ (the generator and the generated reports) does not change results; scripts/paper.sh checks it
+  if (!command_line_output(git + "status --porcelain --untracked-files=no -- . ':(exclude)reports' 2>/dev/null | head -1").empty()) commit += "-dirty";
   return commit;
 }
 

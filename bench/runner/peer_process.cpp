@@ -93,6 +93,7 @@ std::string PeerProcess::expect(const std::string& word) {
     const std::string rest = line.substr(prefix.size());
     const std::string got = rest.substr(0, rest.find(' '));
     const std::string args = rest.size() > got.size() ? rest.substr(got.size() + 1) : "";
+    if (got == "input-error") throw InputError(args);  // the child rejected the scene: bad input, not a failure
     if (got == "error") throw std::runtime_error(args);
     if (got != word) throw std::runtime_error("peer: expected '" + word + "', the child said '" + rest + "'");
     return args;
@@ -107,7 +108,9 @@ std::string temp_file(const std::string& stem, const std::string& ext) {
                                                      std::to_string(rng() % 1000000000ULL) + ext)).string();
 }
 
+// The fcv executable the child runs: this one, or $FCV_PEER_EXE (test programs that are not fcv).
 std::string self_executable() {
+  if (const char* exe = std::getenv("FCV_PEER_EXE"); exe && *exe) return exe;
   std::error_code ec;
   const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) throw std::runtime_error("peer: cannot find the fcv executable (/proc/self/exe)");
@@ -190,9 +193,12 @@ int serve_variant(Variant& variant, const Scene& scene, const RenderSettings& se
       out << "fcv-peer frame " << ms << " " << nlohmann::json(frame.counters).dump() << std::endl;
     }
     return 0;
+  } catch (const InputError& e) {
+    out << "fcv-peer input-error " << one_line(e.what()) << std::endl;
+    return 2;
   } catch (const std::exception& e) {
     out << "fcv-peer error " << one_line(e.what()) << std::endl;
-    return 2;
+    return 3;
   }
 }
 

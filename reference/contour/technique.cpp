@@ -17,7 +17,7 @@ TechniqueInfo contour_technique() {
       {"spheres-contour",
        {{"technique", "contour"}, {"dataset", "phantom-spheres:size=32"}, {"camera", {{"azimuth", 30}, {"elevation", 20}}},
         {"image", {48, 48}}, {"objects", nlohmann::json::array({{{"label", 1}, {"mode", "contour"}}})}},
-       {{"ssim_min", 0.9}}, {}},
+       {{"ssim_min", 0.9}}, {}, {}},
   };
   return t;
 }

@@ -26,7 +26,13 @@ TechniqueInfo rbf_technique() {
                                {"octree", {{"bound", "total"}, {"epsilon", 0.001}, {"max_rbfs_per_cell", 8}}},
                                {"camera", {{"azimuth", 30}, {"elevation", 20}}},
                                {"image", {32, 32}}};
-  t.conformance = {{"blob-slices", blob, {{"max_rel_max", 0.001}}, {}}};
+  // Encoding: the encoder meets its tolerance against the input values (the "input" reference).
+  const nlohmann::json encode = {{"technique", "rbf"}, {"mode", "encode"}, {"dataset", "gaussian-blob:size=16,sigma=3"},
+                                 {"tolerance", 0.05}, {"criterion", "rms"}};
+  // The vtk-gaussian peer interpolates the input points (not the model): it differs from the
+  // model's full sum by about the encoding tolerance (0.05 RMS).
+  t.conformance = {{"blob-slices", blob, {{"max_rel_max", 0.001}}, {}, {{"vtk-gaussian", {{"rms_rel_max", 0.06}}}}},
+                   {"blob-encode", encode, {{"rms_rel_max", 0.05}}, {}, {}}};
   return t;
 }
 

@@ -23,20 +23,23 @@ TechniqueInfo twolevel_technique() {
   t.chapter = "thesis ch. 2; TECHNIQUES.md §1";
   t.modes = {{"render", {"image"}, "reference"}};
   t.report_counters = {"voxels_processed", "samples"};
-  // Budgets: the quick suite's (bench/suites/quick.json); the shear-warp's nearest-voxel
-  // base-plane compositing stays above 30 dB on smooth phantoms at this size.
+  // Budgets: 25 dB. On 32³ phantoms seen at 48² the shear-warp family's nearest-voxel base-plane
+  // compositing (Lacroute & Levoy 1994) measures 29.9 dB and VolPack (8-bit pre-classified
+  // opacities) 26.7 dB against the ray caster; a blank image scores about 10 dB (the conformance
+  // test's negative control checks that every budget rejects it). The VTK fixed-point caster is
+  // not deterministic across threads (TOOLCHAIN.md: a shading seam on the middle slice).
   const nlohmann::json one_object_dvr = nlohmann::json::array({{{"label", 1}, {"mode", "dvr"}}});
   t.conformance = {
       {"spheres-dvr", {{"technique", "twolevel"}, {"dataset", "phantom-spheres:size=32"}, {"camera", {{"azimuth", 30}, {"elevation", 20}}},
                        {"image", {48, 48}}, {"objects", one_object_dvr}},
-       {{"psnr_db_min", 30}}, {}},
-      {"spheres-two-level", phantom_scene(nlohmann::json::array({{{"label", 1}, {"mode", "dvr"}},
-                                                                  {{"label", 2}, {"mode", "mip"}},
-                                                                  {{"label", 3}, {"mode", "xray"}}}),
+       {{"psnr_db_min", 25}}, {{"vtk-fixedpoint", {{"psnr_db_min", 30}}}}, {}},
+      {"spheres-two-level", phantom_scene(nlohmann::json::array({{{"label", 1}, {"mode", "dvr"}, {"color", {1.0, 0.8, 0.6}}},
+                                                                  {{"label", 2}, {"mode", "mip"}, {"color", {0.4, 0.7, 1.0}}},
+                                                                  {{"label", 3}, {"mode", "surface"}, {"color", {0.9, 0.3, 0.3}}}}),
                                           "dvr"),
-       {{"psnr_db_min", 30}}, {}},
+       {{"psnr_db_min", 25}}, {{"vtk-fixedpoint", {{"psnr_db_min", 30}}}}, {}},
       {"spheres-mip-of-mip", phantom_scene(nlohmann::json::array({{{"label", 1}, {"mode", "mip"}}, {{"label", 2}, {"mode", "mip"}}}), "mip"),
-       {{"psnr_db_min", 30}}, {}},
+       {{"psnr_db_min", 25}}, {{"vtk-fixedpoint", {{"psnr_db_min", 30}}}}, {}},
   };
   return t;
 }

@@ -138,6 +138,71 @@ ObjectStyle parse_style(const JsonFields& f, ObjectStyle s) {
   return s;
 }
 
+// What "MIP of MIP" (global mode mip, thesis §2.3.2) takes the maximum of, for a style drawn
+// in it (global_mip_key, representative.h): the maximum datum's place in the data range for
+// mip and lmip objects; the projected contour intensity I for contour objects projected by a
+// maximum (compositing mip, mip-depth or lmip, thesis §3.2). Other styles have no maximum of
+// either (dvr, surface, xray, contour blend): nullptr.
+const char* mip_quantity(const ObjectStyle& s) {
+  if (s.mode == LocalMode::Mip || s.mode == LocalMode::Lmip) return "the maximum data value";
+  if (s.mode == LocalMode::Contour && s.contour.compositing != ContourCompositing::Blend)
+    return "the maximum contour intensity";
+  return nullptr;
+}
+
+std::string mode_description(const ObjectStyle& s) {
+  std::string d = std::string("mode ") + to_string(s.mode);
+  if (s.mode == LocalMode::Contour && s.contour.compositing == ContourCompositing::Blend) d += " with blend compositing";
+  return d;
+}
+
+// The thesis defines MIP of MIP only "if all objects in the data-set are rendered by the use of
+// MIP themselves" (§2.3.2): then the brightest representative wins, as in standard MIP. A
+// scene whose drawn styles are not all maxima of one quantity would compare a data value with
+// an opacity or a contour intensity, which the thesis does not define: rejected, naming the
+// field of the first style that breaks the rule (its objects[i] entry, its clip plane's
+// "clipped" style, or "global" when the objects come from the labels in the default mode).
+void check_global_mip(const TwoLevelScene& s, const JsonFields& f) {
+  if (s.global != GlobalMode::Mip) return;
+  const std::string expected =
+      "\"global\": \"mip\" (MIP of MIP, thesis §2.3.2) is defined only when every drawn object is itself a "
+      "maximum of one quantity: expected every drawn object in mode mip or lmip (their maximum data value), or every "
+      "one in mode contour with compositing mip, mip-depth or lmip (their maximum contour intensity); ";
+  const std::string file = f.file() + ": ";
+  auto field_of = [&](std::size_t style) {
+    if (style < s.object_count) {
+      const bool blend = s.styles[style].mode == LocalMode::Contour && mip_quantity(s.styles[style]) == nullptr;
+      return "objects[" + std::to_string(style) + "]." + (blend ? "contour.compositing" : "mode");
+    }
+    for (std::size_t p = 0; p < s.clip_planes.size(); ++p)
+      for (int c : s.clip_planes[p].clipped_style)
+        if (c == int(style)) return "clip_planes[" + std::to_string(p) + "].clipped.mode";
+    return std::string("global");
+  };
+  if (!s.objects_given) {
+    const ObjectStyle& proto = s.styles.front();
+    if (!mip_quantity(proto))
+      fail_input(file + "global", expected + "without \"objects\" every object is drawn in the technique's default " +
+                                      mode_description(proto));
+  }
+  const char* quantity = nullptr;
+  std::size_t first = 0;
+  for (std::size_t i = 0; i < s.styles.size(); ++i) {
+    const ObjectStyle& st = s.styles[i];
+    if (!st.visible) continue;  // no representative
+    const char* q = mip_quantity(st);
+    if (!q) fail_input(file + field_of(i), expected + "got " + mode_description(st));
+    if (!quantity) {
+      quantity = q;
+      first = i;
+    } else if (std::string(q) != quantity) {
+      fail_input(file + field_of(i), expected + "got " + mode_description(st) + " (" + q + ") after " +
+                                         field_of(first) + " in " + mode_description(s.styles[first]) + " (" +
+                                         quantity + ")");
+    }
+  }
+}
+
 constexpr std::initializer_list<const char*> kStyleFields = {"name", "visible", "mode", "color", "opacity", "tf",
                                                              "iso", "xray_scale", "lmip_threshold", "contour",
                                                              "modulate"};
@@ -298,6 +363,7 @@ TwoLevelScene parse_twolevel_scene(const Scene& scene, LocalMode default_mode) {
   for (const auto& st : s.styles) any_contour = any_contour || st.mode == LocalMode::Contour;
   const std::string estimator = f.string("gradient", any_contour ? "regression" : "central");
   s.gradient = parse_gradient_estimator(estimator, scene.file.string() + ": gradient");
+  check_global_mip(s, f);
   return s;
 }
 

@@ -70,7 +70,7 @@ TEST_F(Report, LatexTablesHoldTheNumbers) {
   EXPECT_TRUE(std::filesystem::is_regular_file(*dir_ / "tables" / "contour.tex"));
   EXPECT_TRUE(std::filesystem::is_regular_file(*dir_ / "tables" / "rbf.tex"));
   EXPECT_NE(read_text(*dir_ / "tables" / "rbf.tex").find("0.0123"), std::string::npos);
-  EXPECT_TRUE(std::filesystem::is_regular_file(*dir_ / "tables" / "stability.tex"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(*dir_ / "tables" / "stability-twolevel.tex"));
   EXPECT_TRUE(std::filesystem::is_regular_file(*dir_ / "tables" / "benchmarks.tex"));
 }
 

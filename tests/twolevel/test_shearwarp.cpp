@@ -2,11 +2,15 @@
 // rendering, accelerated"): every local and global mode on random scenes and views away
 // from 45 degrees, the per-pixel object order, clipping by the end mark, thread counts.
 //
-// Stated PSNR bounds (dB, against the reference, 96x96 images of ~48^3 random fields, views
-// within 25 degrees of a principal axis). Shear-warp projects every voxel onto its nearest
-// base-plane pixel without interpolation inside the volume, and shades with 12-bit gradient
-// directions, so modes that pick one sample (MIP, LMIP, surface, contours) lose more than
-// the integrating ones (DVR, x-ray); the measured values are 2-5 dB above these bounds.
+// PSNR bounds (dB, against the reference, 96x96 images of ~48^3 random fields, views within
+// 25 degrees of a principal axis). Every image must beat the reference moved by one pixel
+// (test_shearwarp_util.h: nearest-voxel projection moves a voxel by at most 0.4 pixel here),
+// the bound that makes each test reject a broken image; blank and recoloured images are
+// checked to fall below it (negative controls). kPsnrBound adds a floor per mode: measured
+// values minus 2-5 dB (measured, not derived: shear-warp also shades with 12-bit gradient
+// directions, so modes that pick one sample, MIP, LMIP, surface and contours, lose more than
+// the integrating DVR and x-ray); it only matters where the one-pixel bound is lower (DVR
+// images with wide flat regions), and guards against a uniform loss of accuracy there.
 #include "tests/twolevel/test_shearwarp_util.h"
 
 #include <gtest/gtest.h>
@@ -33,6 +37,10 @@ bool identical(const Image& a, const Image& b) {
 }
 
 // One local mode for all objects in turn, on random fields and labels, with random views.
+// Contour-only images are one-pixel lines on black: PSNR scores a line moved by a fraction of a
+// pixel (shear-warp's rounding, with the 12-bit gradient directions raised to the power n = 4
+// of eq. 3.1) like one moved by a whole pixel (measured: 27.9-29.2 dB against 26.3-29.6 for
+// the reference moved one pixel), so their control is the reference moved two pixels (23-26 dB).
 TEST(ShearWarpModes, EveryLocalModeAgainstTheReference) {
   std::mt19937 rng(7);
   for (int scene = 0; scene < 2; ++scene) {
@@ -45,37 +53,43 @@ TEST(ShearWarpModes, EveryLocalModeAgainstTheReference) {
       ShearWarpPair p(fields, volume, labels);
       for (int view = 0; view < 2; ++view) {
         const Camera camera(test::random_view(rng), volume->grid.bounding_radius(), kImage, kImage);
-        EXPECT_GT(test::psnr(reference_image(p, camera), p.shear_warp(camera)), bound)
-            << mode << ", azimuth " << camera.spec().azimuth_deg << ", elevation " << camera.spec().elevation_deg;
+        test::expect_psnr_above_controls(reference_image(p, camera), p.shear_warp(camera), bound,
+                                         mode + ", azimuth " + std::to_string(camera.spec().azimuth_deg) +
+                                             ", elevation " + std::to_string(camera.spec().elevation_deg),
+                                         mode == "contour" ? 2 : 1);
       }
     }
   }
 }
 
 // Random objects in random local modes, both global modes, parallel and perspective views.
+// Global MIP ("MIP of MIP") is defined only over objects that are maxima of one quantity
+// (twolevel_scene.cpp): its scenes draw mip and lmip objects.
 TEST(ShearWarpModes, MixedObjectsBothGlobalModesAndProjections) {
   std::mt19937 rng(11);
   const std::vector<std::string> modes = {"dvr", "mip", "surface", "xray", "contour", "lmip"};
+  const std::vector<std::string> mip_modes = {"mip", "lmip"};
   std::uniform_int_distribution<int> pick(0, int(modes.size()) - 1);
   std::uniform_real_distribution<double> opacity(0.4, 1.0);
   for (int scene = 0; scene < 6; ++scene) {
     auto volume = test::random_field({44, 48, 40}, rng);
     const LabelVolume labels = test::random_labels(volume->grid, rng, 3);
+    const bool global_mip = scene % 3 == 2;
     json objects = json::array();
     double bound = 100;
     for (int l = 1; l <= 3; ++l) {
-      const std::string mode = modes[std::size_t(pick(rng))];
+      const int n = pick(rng);
+      const std::string mode = global_mip ? mip_modes[std::size_t(n) % 2] : modes[std::size_t(n)];
       objects.push_back({{"label", l}, {"mode", mode}, {"opacity", opacity(rng)}});
       bound = std::min(bound, kPsnrBound.at(mode));
     }
-    const bool global_mip = scene % 3 == 2;
     const Projection projection = scene % 2 ? Projection::Perspective : Projection::Orthographic;
     ShearWarpPair p({{"objects", objects}, {"global", global_mip ? "mip" : "dvr"}}, volume, labels);
     const Camera camera(test::random_view(rng, 25, projection), volume->grid.bounding_radius(), kImage, kImage);
     const double perspective_allowance = projection == Projection::Perspective ? 2 : 0;
-    EXPECT_GT(test::psnr(reference_image(p, camera), p.shear_warp(camera)), bound - perspective_allowance)
-        << objects.dump() << (global_mip ? " global mip" : " global dvr")
-        << (projection == Projection::Perspective ? " perspective" : " parallel");
+    test::expect_psnr_above_controls(reference_image(p, camera), p.shear_warp(camera), bound - perspective_allowance,
+                      objects.dump() + (global_mip ? " global mip" : " global dvr") +
+                          (projection == Projection::Perspective ? " perspective" : " parallel"));
   }
 }
 
@@ -94,7 +108,8 @@ TEST(ShearWarpModes, DvrWithModulationAndAnisotropicSpacing) {
   ShearWarpPair p({{"objects", objects}}, volume, labels);
   for (int view = 0; view < 3; ++view) {
     const Camera camera(test::random_view(rng), volume->grid.bounding_radius(), kImage, kImage);
-    EXPECT_GT(test::psnr(reference_image(p, camera), p.shear_warp(camera)), kPsnrBound.at("dvr"));
+    test::expect_psnr_above_controls(reference_image(p, camera), p.shear_warp(camera), kPsnrBound.at("dvr"),
+                      "dvr with modulation, view " + std::to_string(view));
   }
 }
 
@@ -110,7 +125,7 @@ TEST(ShearWarpModes, ContourCompositingOptions) {
                                       {{"label", 2}, {"mode", "contour"}, {"contour", contour}}});
     ShearWarpPair p({{"objects", objects}}, volume, labels);
     const Camera camera(test::random_view(rng), volume->grid.bounding_radius(), kImage, kImage);
-    EXPECT_GT(test::psnr(reference_image(p, camera), p.shear_warp(camera)), kPsnrBound.at("contour")) << contour.dump();
+    test::expect_psnr_above_controls(reference_image(p, camera), p.shear_warp(camera), kPsnrBound.at("contour"), contour.dump());
   }
 }
 
@@ -170,7 +185,9 @@ TEST(ShearWarpOrder, PerPixelObjectOrderEqualsReferenceSegments) {
 }
 
 // Clipping by the end mark equals lists built without the clipped voxels (their label
-// removed), and a clipped part drawn in another style equals that part as its own object.
+// removed), and a clipped part drawn in another style equals that part as its own object:
+// both sides project the same voxels in the same order with the same classification, so the
+// images are the same bit for bit. Negative control: the scene without the plane differs.
 TEST(ShearWarpClipping, EndMarkEqualsRebuiltLists) {
   std::mt19937 rng(23);
   auto volume = test::random_field({40, 42, 38}, rng);
@@ -197,10 +214,12 @@ TEST(ShearWarpClipping, EndMarkEqualsRebuiltLists) {
       for (int i = 0; i < g.dims[0]; ++i)
         if (clipped(labels.at(i, j, k), i, j, k)) removed.labels[g.index(i, j, k)] = 0;
   ShearWarpPair rebuilt({{"objects", objects}}, volume, removed);
+  ShearWarpPair unclipped({{"objects", objects}}, volume, labels);
   for (int view = 0; view < 3; ++view) {
     const Camera camera(test::random_view(rng), g.bounding_radius(), kImage, kImage);
-    const Image a = by_mark.shear_warp(camera), b = rebuilt.shear_warp(camera);
-    EXPECT_GT(test::psnr(b, a), 60) << "view " << view;
+    const Image a = by_mark.shear_warp(camera);
+    EXPECT_TRUE(identical(rebuilt.shear_warp(camera), a)) << "dropped, view " << view;
+    EXPECT_FALSE(identical(unclipped.shear_warp(camera), a)) << "dropped, view " << view << ": the plane cut nothing";
   }
 
   // Shown in another style: the clipped parts as objects 11 and 12 of that style.
@@ -218,7 +237,9 @@ TEST(ShearWarpClipping, EndMarkEqualsRebuiltLists) {
   ShearWarpPair parts({{"objects", with_parts}}, volume, relabelled);
   for (int view = 0; view < 3; ++view) {
     const Camera camera(test::random_view(rng), g.bounding_radius(), kImage, kImage);
-    EXPECT_GT(test::psnr(parts.shear_warp(camera), shown.shear_warp(camera)), 60) << "view " << view;
+    const Image a = shown.shear_warp(camera);
+    EXPECT_TRUE(identical(parts.shear_warp(camera), a)) << "shown, view " << view;
+    EXPECT_FALSE(identical(unclipped.shear_warp(camera), a)) << "shown, view " << view << ": the plane cut nothing";
   }
 }
 
@@ -345,9 +366,8 @@ TEST(ShearWarpBoundary, FacesSeenEdgeOnAgainstTheReference) {
     spec.azimuth_deg = azimuth;
     spec.elevation_deg = elevation;
     const Camera camera(spec, volume->grid.bounding_radius(), kImage, kImage);
-    const double db = test::psnr(reference_image(p, camera), p.shear_warp(camera));
-    std::printf("edge-on boundary: azimuth %g, elevation %g: %.2f dB\n", azimuth, elevation, db);
-    EXPECT_GT(db, bound) << "azimuth " << azimuth << ", elevation " << elevation;
+    test::expect_psnr_above_controls(reference_image(p, camera), p.shear_warp(camera), bound,
+                      "edge-on boundary, azimuth " + std::to_string(azimuth) + ", elevation " + std::to_string(elevation));
   }
 }
 

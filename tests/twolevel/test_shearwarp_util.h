@@ -5,8 +5,13 @@
 #include "core/metrics.h"
 #include "tests/twolevel/twolevel_test_util.h"
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <memory>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace fcv::test {
 
@@ -83,5 +88,54 @@ inline CameraSpec random_view(std::mt19937& rng, double max_off = 25, Projection
 }
 
 inline double psnr(const Image& a, const Image& b) { return compare_images(a, b).psnr_db; }
+
+// Negative controls of an image bound (issue 11, "Tests with no negative control"): images of
+// the reference that are wrong in ways a reader sees at once. A bound that one of them passes
+// does not tell a correct image from a broken one.
+//   blank: nothing drawn;
+//   shifted: the reference moved `shift` pixels to the right (transparent columns on the left),
+//     as a projection off by that much would draw it;
+//   recoloured: every object in the complementary colour (premultiplied: alpha - c) with the
+//     right shape and opacity.
+struct NegativeControl {
+  std::string name;
+  Image image;
+};
+inline Image shifted(const Image& reference, int shift) {
+  Image out(reference.width, reference.height);
+  for (int y = 0; y < reference.height; ++y)
+    for (int x = 0; x + shift < reference.width; ++x) out.set(x + shift, y, reference.rgba(x, y));
+  return out;
+}
+inline std::vector<NegativeControl> negative_controls(const Image& reference, int shift) {
+  Image recoloured = reference;
+  for (int y = 0; y < reference.height; ++y)
+    for (int x = 0; x < reference.width; ++x) {
+      const Eigen::Vector4f c = reference.rgba(x, y);
+      recoloured.set(x, y, {c[3] - c[0], c[3] - c[1], c[3] - c[2], c[3]});
+    }
+  return {{"blank", Image(reference.width, reference.height)},
+          {"shifted " + std::to_string(shift) + " pixel(s)", shifted(reference, shift)},
+          {"recoloured", std::move(recoloured)}};
+}
+
+// A fast variant's image against the reference's (PSNR, dB), with negative controls: it must
+// score above the bound, the larger of `floor` and the PSNR of the reference moved `shift`
+// pixels, and the blank and recoloured controls must not reach the bound.
+// Why a shift bounds the error of a correct image: shear-warp (and VolPack) project every
+// voxel onto its nearest base-plane pixel, which moves it by at most half a voxel (about 0.4
+// pixel in the 96² shear-warp tests: 96 pixels across a bounding sphere of ~76 voxels; 0.6 in
+// the 128² VolPack test of a 64³ volume), and warp bilinearly: a correct image is nearer the
+// reference than the reference moved by a whole pixel; an image off by a pixel is not.
+inline void expect_psnr_above_controls(const Image& reference, const Image& image, double floor,
+                                       const std::string& what, int shift = 1) {
+  const double moved = psnr(reference, shifted(reference, shift));
+  const double bound = std::max(floor, moved);
+  EXPECT_GT(psnr(reference, image), bound)
+      << what << ": bound " << bound << " dB (floor " << floor << ", reference moved " << shift << " pixel(s) " << moved << ")";
+  for (const auto& control : negative_controls(reference, shift))
+    EXPECT_LE(psnr(reference, control.image), bound) << what << ": the negative control \"" << control.name
+                                                      << "\" reaches the bound";
+}
 
 }  // namespace fcv::test

@@ -38,6 +38,35 @@ json bar_objects(const std::string& mode_a, const std::string& mode_b, bool b_vi
                       {{"label", 2}, {"mode", mode_b}, {"color", {0, 1, 0}}, {"opacity", 0.5}, {"visible", b_visible}}});
 }
 
+// The bar's crossings in x-ray mode, by hand (thesis §2.4.1, value integration): the value
+// 0.2 + 0.01 i is linear along the ray, so trilinear interpolation and the trapezoidal rule
+// are exact, and each crossing's integral is that of a line over the segment's index range
+// (world length = index length, unit spacing): A1 = [0, 9.5] (the field starts at the first
+// voxel centre), B = [9.5, 19.5], A2 = [19.5, 29.5]. Representative opacity = opacity x
+// xray_scale x integral, colour premultiplied; in double.
+constexpr double kBarXrayScale = 0.1;
+double bar_integral(double from, double to) { return 0.2 * (to - from) + 0.005 * (to * to - from * from); }
+struct BarXray {
+  double a1 = 0.6 * kBarXrayScale * bar_integral(0, 9.5);      // red, opacity 0.6
+  double b = 0.5 * kBarXrayScale * bar_integral(9.5, 19.5);    // green, opacity 0.5
+  double a2 = 0.6 * kBarXrayScale * bar_integral(19.5, 29.5);  // red
+  // Front-to-back over (thesis §2.3.2): C = sum_i c_i prod_{j<i} (1 - a_j).
+  Rgba over(bool b_drawn) const {
+    const double behind_a1 = 1 - a1, behind_b = b_drawn ? 1 - b : 1.0;
+    return {a1 + behind_a1 * behind_b * a2, b_drawn ? behind_a1 * b : 0.0, 0.0,
+            1 - behind_a1 * behind_b * (1 - a2)};
+  }
+};
+// Tolerance of a pixel against BarXray: the volume stores the values in float (relative error
+// 2^-24 = 6e-8), so each integral (at most 4.45) is off by at most 3e-7, its representative
+// opacity (x 0.06) by 2e-8; the rest is double arithmetic. 1e-6 leaves room for that and for
+// the float transfer of the segment bounds, and is far below any compositing mistake (order,
+// a missing (1 - a) factor, a hidden object drawn: 0.02 or more, BarXrayNegativeControls).
+constexpr double kBarXrayTolerance = 1e-6;
+json bar_xray_scene(bool b_visible) {
+  return {{"objects", bar_objects("xray", "xray", b_visible)}, {"xray_scale", kBarXrayScale}};
+}
+
 TEST(TwoLevelSegments, RayThroughABAGivesThreeRepresentativesInOrder) {
   Bar bar;
   const auto caster = make_caster({{"objects", bar_objects("dvr", "mip")}}, bar.volume, bar.labels);
@@ -60,35 +89,55 @@ TEST(TwoLevelSegments, RayThroughABAGivesThreeRepresentativesInOrder) {
   EXPECT_LT(r.representatives[1].t_exit, r.representatives[2].t_enter + 1e-12);
 }
 
+double max_difference(const Rgba& a, const Rgba& b) { return (a - b).cwiseAbs().maxCoeff(); }
+
 TEST(TwoLevelGlobal, DvrCompositesRepresentativesFrontToBack) {
   Bar bar;
-  const auto caster = make_caster({{"objects", bar_objects("dvr", "mip")}}, bar.volume, bar.labels);
+  const auto caster = make_caster(bar_xray_scene(true), bar.volume, bar.labels);
   const RayResult r = caster.cast(bar.ray);
   ASSERT_EQ(r.representatives.size(), 3u);
-  // Thesis §2.3.2: DVR compositing of the representatives, C = sum_i c_i prod_{j<i} (1 - a_j).
-  Rgba expected = Rgba::Zero();
-  double transparency = 1;
-  for (const auto& rep : r.representatives) {
-    expected += transparency * rep.rgba;
-    transparency *= 1 - rep.rgba[3];
-  }
-  EXPECT_LT((r.pixel - expected).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_GT(r.pixel[3], 0.3);
+  const BarXray x;
+  EXPECT_NEAR(r.representatives[0].rgba[3], x.a1, kBarXrayTolerance);
+  EXPECT_NEAR(r.representatives[1].rgba[3], x.b, kBarXrayTolerance);
+  EXPECT_NEAR(r.representatives[2].rgba[3], x.a2, kBarXrayTolerance);
+  EXPECT_LT(max_difference(r.pixel, x.over(true)), kBarXrayTolerance) << r.pixel.transpose();
 }
 
+// The compositing mistakes the tolerance above must catch are far outside it: back-to-front
+// order, a plain sum (no occlusion), the hidden case's answer.
+TEST(TwoLevelGlobal, BarXrayNegativeControls) {
+  const BarXray x;
+  const Rgba right = x.over(true);
+  const Rgba back_to_front(x.a2 + (1 - x.a2) * (1 - x.b) * x.a1, (1 - x.a2) * x.b, 0,
+                           1 - (1 - x.a1) * (1 - x.b) * (1 - x.a2));
+  const Rgba summed(x.a1 + x.a2, x.b, 0, x.a1 + x.b + x.a2);
+  for (const Rgba& wrong : {back_to_front, summed, x.over(false)})
+    EXPECT_GT(max_difference(wrong, right), 1e4 * kBarXrayTolerance) << wrong.transpose();
+}
+
+// MIP of MIP (thesis §2.3.2) over the bar's mip objects. Each representative is its segment's
+// maximum, the value at the segment's far end (a linear field: exact, up to the float storage
+// of the values, 6e-8 relative). The default mip transfer function is a ramp of opacity from 0
+// to 1 over the data range [0.2, 0.59] in the object's colour, so the winner, A's second
+// crossing (0.495), is red with opacity 0.6 x (0.495 - 0.2) / 0.39; the tolerance 1e-6 covers
+// the float transfer function (2^-24 relative) and the float range.
 TEST(TwoLevelGlobal, MipOfMipTakesTheLargestMaximumInItsObjectsColour) {
   Bar bar;
   const auto caster = make_caster({{"global", "mip"}, {"objects", bar_objects("mip", "mip")}}, bar.volume, bar.labels);
   const RayResult r = caster.cast(bar.ray);
   ASSERT_EQ(r.representatives.size(), 3u);
-  // Each representative is its segment's maximum: the value at the segment's far end.
   EXPECT_NEAR(r.representatives[0].value, 0.2 + 0.01 * 9.5, 1e-7);
   EXPECT_NEAR(r.representatives[1].value, 0.2 + 0.01 * 19.5, 1e-7);
   EXPECT_NEAR(r.representatives[2].value, 0.2 + 0.01 * 29.5, 1e-7);
-  // MIP of MIP: the third (largest maximum), red like its object.
-  EXPECT_EQ(r.pixel, r.representatives[2].rgba);
-  EXPECT_GT(r.pixel[0], 0);
-  EXPECT_EQ(r.pixel[1], 0);
+  auto mip_pixel = [](double maximum, const Eigen::Vector3d& colour, double opacity) {
+    return premultiplied(colour, opacity * (maximum - 0.2) / 0.39);
+  };
+  const Rgba expected = mip_pixel(0.495, {1, 0, 0}, 0.6);
+  EXPECT_LT(max_difference(r.pixel, expected), 1e-6) << r.pixel.transpose();
+  // Negative controls: the front-most representative (A's first crossing) and B's in green,
+  // which a wrong key or order would pick, are far outside the tolerance.
+  EXPECT_GT(max_difference(mip_pixel(0.295, {1, 0, 0}, 0.6), expected), 0.1);
+  EXPECT_GT(max_difference(mip_pixel(0.395, {0, 1, 0}, 0.5), expected), 0.1);
 }
 
 TEST(TwoLevelGlobal, CompositeGlobalByHand) {
@@ -106,16 +155,21 @@ TEST(TwoLevelGlobal, CompositeGlobalByHand) {
   EXPECT_EQ(composite_global(GlobalMode::Mip, {a, b}), a.rgba);
 }
 
+// The hidden object B still ends A's first crossing and starts its second (two A
+// representatives, not one over [0, 29.5]); the pixel is A1 over A2, by hand (BarXray).
 TEST(TwoLevelObjects, HiddenObjectKeepsItsSegmentButGivesNoRepresentative) {
   Bar bar;
-  const auto caster = make_caster({{"objects", bar_objects("dvr", "mip", false)}}, bar.volume, bar.labels);
+  const auto caster = make_caster(bar_xray_scene(false), bar.volume, bar.labels);
   const RayResult r = caster.cast(bar.ray);
   ASSERT_EQ(r.segments.size(), 4u);
   ASSERT_EQ(r.representatives.size(), 2u);
   EXPECT_EQ(r.representatives[0].label, 1);
   EXPECT_EQ(r.representatives[1].label, 1);
   EXPECT_NEAR(r.representatives[1].t_enter, Bar::t_of_index(19.5), 1e-9);
-  EXPECT_LT((r.pixel - composite_global(GlobalMode::Dvr, r.representatives)).cwiseAbs().maxCoeff(), 1e-15);
+  const BarXray x;
+  EXPECT_LT(max_difference(r.pixel, x.over(false)), kBarXrayTolerance) << r.pixel.transpose();
+  // Negative control: B drawn after all (BarXrayNegativeControls: 0.02 or more away).
+  EXPECT_GT(max_difference(r.pixel, x.over(true)), 1e4 * kBarXrayTolerance);
 }
 
 TEST(TwoLevelObjects, ObjectWithoutEntryIsNotDrawn) {
@@ -168,7 +222,8 @@ TEST(TwoLevelClipping, PlaneCutsOnlyTheObjectsItNames) {
   EXPECT_NEAR(r.representatives[2].t_enter, Bar::t_of_index(19.5), 1e-9);   // A uncut
 }
 
-// Three labelled balls in every mode, a clipping plane, modulation by distance and gradient.
+// Three labelled balls in every mode, a clipping plane, modulation by distance and gradient;
+// under global MIP (defined only over maxima, thesis §2.3.2) the balls are mip and lmip objects.
 TwoLevelRayCaster every_mode_caster(LocalMode last_mode, const std::string& global) {
   auto volume = make_volume({36, 30, 28}, [](const Eigen::Vector3d& p) {
     return std::exp(-(p - Eigen::Vector3d(-6, 0, 0)).squaredNorm() / 40) +
@@ -179,12 +234,14 @@ TwoLevelRayCaster every_mode_caster(LocalMode last_mode, const std::string& glob
     if ((p - Eigen::Vector3d(7, 3, -2)).norm() < 5) return std::uint16_t(2);
     return std::uint16_t(p.z() > 5 ? 3 : 0);
   });
+  const bool mip = global == "mip";
   const json objects = json::array({
-      {{"label", 1}, {"mode", "dvr"}, {"modulate", {{"by", "distance"}, {"to", 2}, {"range", {0, 12}}}}},
-      {{"label", 2}, {"mode", "surface"}, {"iso", 0.5}, {"modulate", {{"by", "gradient"}, {"range", {0.0, 0.3}}}}},
+      {{"label", 1}, {"mode", mip ? "lmip" : "dvr"}, {"modulate", {{"by", "distance"}, {"to", 2}, {"range", {0, 12}}}}},
+      {{"label", 2}, {"mode", mip ? "mip" : "surface"}, {"iso", 0.5},
+       {"modulate", {{"by", "gradient"}, {"range", {0.0, 0.3}}}}},
       {{"label", 3}, {"mode", to_string(last_mode)}, {"opacity", 0.5}},
   });
-  const json plane = {{"normal", {0, 1, 1}}, {"objects", {1, 3}}, {"clipped", {{"mode", "contour"}}}};
+  const json plane = {{"normal", {0, 1, 1}}, {"objects", {1, 3}}, {"clipped", {{"mode", mip ? "lmip" : "contour"}}}};
   return make_caster({{"global", global}, {"objects", objects}, {"clip_planes", {plane}}, {"step", 0.3}}, volume,
                      std::move(labels));
 }
@@ -215,6 +272,48 @@ TEST(TwoLevelBadInput, UnknownModeNamesTheField) {
   const std::string e = input_error([&] { parse_twolevel_scene(s, LocalMode::Dvr); });
   EXPECT_THAT(e, HasSubstr("objects[0].mode"));
   EXPECT_THAT(e, HasSubstr("sparkle"));
+}
+
+// MIP of MIP with local modes that are not all maxima of one quantity (issue 11): the thesis
+// defines it only "if all objects in the data-set are rendered by the use of MIP themselves"
+// (§2.3.2); before, such scenes were accepted and compared a data value with an opacity.
+TEST(TwoLevelBadInput, MipOfMipWithMixedLocalModes) {
+  auto error_of = [](const json& fields, LocalMode default_mode = LocalMode::Dvr) {
+    const Scene s = test::inline_scene(fields, default_mode == LocalMode::Contour ? "contour" : "twolevel");
+    return input_error([&] { parse_twolevel_scene(s, default_mode); });
+  };
+  const json mip = {{"label", 1}, {"mode", "mip"}};
+  // A dvr object among mip ones: named by its objects[i].mode, with what is expected.
+  const std::string mixed =
+      error_of({{"global", "mip"}, {"objects", json::array({mip, {{"label", 2}, {"mode", "dvr"}}})}});
+  EXPECT_THAT(mixed, HasSubstr("test-scene.json: objects[1].mode"));
+  EXPECT_THAT(mixed, HasSubstr("\"global\": \"mip\""));
+  EXPECT_THAT(mixed, HasSubstr("mode mip or lmip"));
+  EXPECT_THAT(mixed, HasSubstr("got mode dvr"));
+  // Maxima of different quantities: a data value and a contour intensity.
+  EXPECT_THAT(error_of({{"global", "mip"}, {"objects", json::array({mip, {{"label", 2}, {"mode", "contour"}}})}}),
+              HasSubstr("objects[1].mode"));
+  // Contours by blending have no maximum.
+  EXPECT_THAT(error_of({{"global", "mip"},
+                        {"objects", json::array({{{"label", 1}, {"contour", {{"compositing", "blend"}}}}})}},
+                       LocalMode::Contour),
+              HasSubstr("objects[0].contour.compositing"));
+  // A clipped part in dvr, and objects made from the labels in the default dvr mode.
+  const json dvr_part = {{"normal", {0, 0, 1}}, {"clipped", {{"mode", "dvr"}}}};
+  EXPECT_THAT(error_of({{"global", "mip"}, {"objects", json::array({mip})}, {"clip_planes", {dvr_part}}}),
+              HasSubstr("clip_planes[0].clipped.mode"));
+  EXPECT_THAT(error_of({{"global", "mip"}}), HasSubstr("test-scene.json: global"));
+
+  // Accepted: maxima of one quantity (hidden objects give no representative), and any mix
+  // under global dvr.
+  auto parses = [](const json& fields, LocalMode default_mode = LocalMode::Dvr) {
+    const Scene s = test::inline_scene(fields, default_mode == LocalMode::Contour ? "contour" : "twolevel");
+    return parse_twolevel_scene(s, default_mode).styles.size();
+  };
+  const json hidden_dvr = {{"label", 3}, {"mode", "dvr"}, {"visible", false}};
+  EXPECT_EQ(parses({{"global", "mip"}, {"objects", json::array({mip, {{"label", 2}, {"mode", "lmip"}}, hidden_dvr})}}), 3u);
+  EXPECT_EQ(parses({{"global", "mip"}, {"contour", {{"compositing", "mip-depth"}}}}, LocalMode::Contour), 1u);
+  EXPECT_EQ(parses({{"global", "dvr"}, {"objects", json::array({mip, {{"label", 2}, {"mode", "dvr"}}})}}), 2u);
 }
 
 TEST(TwoLevelBadInput, ZeroOrNegativeStep) {
