@@ -6,6 +6,7 @@ const char* Dataset::kind() const {
   if (volume()) return "volume";
   if (label_volume()) return "labels";
   if (const Mesh* m = mesh()) return m->is_structured() ? "curvilinear" : "mesh";
+  if (picture()) return "image";
   return "table";
 }
 

@@ -59,6 +59,12 @@ Image read_image(const std::filesystem::path& path) {
   if (!in) fail_input(path.string(), "cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   const bool straight = spec.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0;
+  // A header's size is checked before anything is allocated (a corrupt or hostile file).
+  constexpr long kMaxSide = 65536, kMaxPixels = 1L << 28;
+  if (spec.width < 1 || spec.height < 1 || spec.width > kMaxSide || spec.height > kMaxSide ||
+      long(spec.width) * long(spec.height) > kMaxPixels || spec.nchannels < 1 || spec.nchannels > 64)
+    fail_input(path.string(), "image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+                                  std::to_string(spec.nchannels) + ": expected 1 to 65536 pixels a side, at most 2^28 pixels, 1 to 64 channels");
   Image image(spec.width, spec.height);
   std::vector<float> buf(std::size_t(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, buf.data()))

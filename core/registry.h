@@ -28,6 +28,7 @@ struct RenderOutput {
   Image image;                                 // "image": premultiplied linear RGBA
   std::vector<double> field;                   // "field" (RBF): values at the case's sample points
   std::vector<double> rows;                    // "rows": one value per table row or mesh cell (a DOI column)
+  std::string rows_name = "doi";               // the column name `rows` is written under
   std::vector<Polyline> polylines;             // "polylines": streamlines and other lines
   std::vector<Box> boxes;                      // "boxes": a layout
   std::map<std::string, double> counters;      // work done: voxels_processed, gaussians_evaluated, ...

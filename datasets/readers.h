@@ -7,6 +7,7 @@
 // VTK headers stay inside datasets/src/*.cpp.
 #pragma once
 #include "core/dataset.h"
+#include "core/geometry.h"
 
 #include <array>
 #include <cstdint>
@@ -77,6 +78,8 @@ void write_vts(const Mesh& mesh, const std::filesystem::path& path);
 void write_vtu(const Mesh& mesh, const std::filesystem::path& path);
 // CSV with a header row; missing (NaN) numbers are written as empty fields.
 void write_csv(const Table& table, const std::filesystem::path& path);
+// Polylines with their per-point attributes (core/geometry.h) as VTK XML PolyData, for ParaView.
+void write_vtp(const std::vector<Polyline>& lines, const std::filesystem::path& path);
 // Picks the writer by the extension of `path`; InputError (exit 2) when the extension does not
 // suit the kind of data, saying which ones do.
 void write_data_file(const Dataset& dataset, const std::filesystem::path& path);

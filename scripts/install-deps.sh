@@ -7,7 +7,7 @@ PACKAGES=(
   libvtk9-dev libembree-dev libopenimageio-dev openimageio-tools libopencv-core-dev
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
   libbenchmark-dev libgtest-dev libgmock-dev libvolpack1-dev libeigen3-dev libtbb-dev
-  nlohmann-json3-dev libcli11-dev zlib1g-dev python3 python3-matplotlib xvfb xauth
+  nlohmann-json3-dev libcli11-dev zlib1g-dev python3 python3-matplotlib xvfb xauth valgrind
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

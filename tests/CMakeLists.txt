@@ -26,3 +26,32 @@ foreach(dir ${test_dirs})
   endif()
   gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
 endforeach()
+
+# ---- technique fixtures: each folder in tests/fixtures/techniques/ is a technique of its own
+# (descriptor, variants, suite.json) that the harness must take with no edit outside that folder.
+# They are linked into the conformance test and into `fcv_fixtures`, the fcv command with them.
+file(GLOB fixture_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/techniques/*)
+set(FCV_FIXTURE_LIBS "")
+foreach(dir ${fixture_dirs})
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(IS_DIRECTORY ${dir} AND sources)
+    get_filename_component(name ${dir} NAME)
+    add_library(fcv_fixture_${name} OBJECT ${sources})
+    target_link_libraries(fcv_fixture_${name} PUBLIC fcv_core fcv_datasets)
+    list(APPEND FCV_FIXTURE_LIBS fcv_fixture_${name})
+  endif()
+endforeach()
+if(FCV_FIXTURE_LIBS)
+  add_executable(fcv_fixtures ${FCV_APP_SOURCES})
+  target_link_libraries(fcv_fixtures PRIVATE fcv_core fcv_datasets ${FCV_TECHNIQUE_LIBS} ${FCV_FIXTURE_LIBS} ${FCV_HARNESS_LIB}
+                        CLI11::CLI11 ${VTK_LIBRARIES})
+  vtk_module_autoinit(TARGETS fcv_fixtures MODULES ${VTK_LIBRARIES})
+  if(TARGET fcv_tests_conformance)
+    target_link_libraries(fcv_tests_conformance PRIVATE ${FCV_FIXTURE_LIBS})
+  endif()
+  if(TARGET fcv_tests_cli)
+    add_dependencies(fcv_tests_cli fcv_fixtures)
+    target_compile_definitions(fcv_tests_cli PRIVATE FCV_FIXTURES_EXE="$<TARGET_FILE:fcv_fixtures>"
+                               FCV_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures/techniques")
+  endif()
+endif()

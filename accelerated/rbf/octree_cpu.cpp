@@ -37,9 +37,9 @@ void add_octree_counters(const Octree& octree, const RenderFrame& frame, const O
   out.counters["rbfs_listed"] = listed;
 }
 
-FCV_REGISTER_VARIANT(rbf_octree_cpu, "rbf", "octree-cpu",
+FCV_REGISTER_VARIANT_FOR_MODES(rbf_octree_cpu, "rbf", "octree-cpu",
                      "adaptive octree of per-cell RBF lists (radius of influence for eps), cell-wise front-to-back "
                      "traversal, threaded float SoA batches; optional n-truncation with corner error, fixed programs",
-                     false, [] { return std::make_unique<OctreeCpu>(); });
+                     false, kRbfRenderModes, [] { return std::make_unique<OctreeCpu>(); });
 
 }  // namespace fcv::rbf

@@ -18,10 +18,43 @@
 // through maps (no copy on a CPU device).
 //
 // Without an OpenCL platform or device at run time, or in a build without OpenCL
-// (FCV_WITH_OPENCL=OFF), the variants render with octree-cpu and say so once on stderr; their
-// output then carries the counter "opencl_fallback" = 1.
-#if FCV_RBF_OPENCL
+// (FCV_WITH_OPENCL=OFF), the variants render with octree-cpu, say so once on stderr, and every
+// frame's RenderOutput says so too: code_path "cpu" and the reason in `fallback` (a record with a
+// fallback fails its budget unless the scene allows it, bench/README.md). With a device, code_path
+// is "opencl: <platform> / <device>". A kernel that does not build is not a missing platform: prepare()
+// throws std::runtime_error with the build log (octree_opencl.h).
+#include "accelerated/rbf/octree_opencl.h"
+
 #include "accelerated/rbf/octree_cpu.h"
+
+#include <iostream>
+#include <mutex>
+#include <set>
+#include <string>
+
+namespace fcv::rbf {
+
+OpenClTestHooks& opencl_test_hooks() {
+  static OpenClTestHooks hooks;
+  return hooks;
+}
+
+namespace {
+
+// One line on stderr per variant name and reason, however many cases fall back.
+void say_fallback(const std::string& variant, const std::string& reason) {
+  static std::mutex mutex;
+  static std::set<std::string> said;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (said.insert(variant + reason).second)
+    std::cerr << "fcv: rbf/" << variant << ": " << reason << "; rendering with octree-cpu\n";
+}
+
+}  // namespace
+
+}  // namespace fcv::rbf
+
+#if FCV_RBF_OPENCL
 #include "accelerated/rbf/octree_fragments.h"
 #include "core/error.h"
 #include "core/parallel.h"
@@ -33,9 +66,8 @@
 #include <cmath>
 #include <cstring>
 #include <iomanip>
-#include <iostream>
-#include <mutex>
 #include <sstream>
+#include <stdexcept>
 
 namespace fcv::rbf {
 
@@ -106,6 +138,15 @@ kernel void gradient(global const float4* points, global const int* point_leaf, 
 }
 )CLC";
 
+}  // namespace
+
+const std::string& opencl_kernel_source() {
+  static const std::string source = kKernels;
+  return source;
+}
+
+namespace {
+
 // float → IEEE half bits (round to nearest even), for uploading half storage.
 std::uint16_t to_half(float f) {
   std::uint32_t x;
@@ -127,6 +168,60 @@ std::uint16_t to_half(float f) {
   return std::uint16_t(sign | h);
 }
 
+// The OpenCL device a variant runs on: a GPU first, else any device. `why` is non-empty when the
+// machine has none (no platform, no device): the only case in which the variants fall back.
+struct FoundDevice {
+  cl::Platform platform;
+  cl::Device device;
+  std::string why;
+};
+
+FoundDevice find_device() {
+  FoundDevice found;
+  if (opencl_test_hooks().hide_platforms) {
+    found.why = "no OpenCL platform (hidden by the test hook)";
+    return found;
+  }
+  std::vector<cl::Platform> platforms;
+  try {
+    cl::Platform::get(&platforms);
+  } catch (const cl::Error& e) {  // CL_PLATFORM_NOT_FOUND_KHR (-1001) from the ICD loader: none installed
+    found.why = "no OpenCL platform (clGetPlatformIDs: error " + std::to_string(e.err()) + ")";
+    return found;
+  }
+  if (platforms.empty()) {
+    found.why = "no OpenCL platform";
+    return found;
+  }
+  std::vector<std::pair<cl::Platform, cl::Device>> devices;
+  std::string names;
+  for (const auto& p : platforms) {
+    names += (names.empty() ? "" : ", ") + p.getInfo<CL_PLATFORM_NAME>();
+    std::vector<cl::Device> d;
+    try { p.getDevices(CL_DEVICE_TYPE_ALL, &d); } catch (const cl::Error&) { continue; }  // CL_DEVICE_NOT_FOUND
+    for (const auto& dev : d) {
+      if (dev.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_GPU)
+        devices.insert(devices.begin(), {p, dev});
+      else
+        devices.push_back({p, dev});
+    }
+  }
+  if (devices.empty()) {
+    found.why = "no OpenCL device on the platforms " + names;
+    return found;
+  }
+  found.platform = devices.front().first;
+  found.device = devices.front().second;
+  return found;
+}
+
+// The start of an OpenCL build log (a record's message stays readable; the whole log goes to stderr).
+std::string log_excerpt(const std::string& log) {
+  constexpr std::size_t kChars = 1500;
+  std::string s = log.substr(0, log.find_last_not_of(" \n\r\t") + 1);
+  return s.size() <= kChars ? s : s.substr(0, kChars) + " [... " + std::to_string(s.size() - kChars) + " more characters]";
+}
+
 class OctreeOpenCl : public Variant {
  public:
   explicit OctreeOpenCl(bool half) : half_(half) {}
@@ -135,52 +230,62 @@ class OctreeOpenCl : public Variant {
     threads_ = settings.threads;
     scene_ = load_rbf_scene(scene, threads_);
     octree_ = std::make_unique<Octree>(*scene_.model, scene_.rbf.octree);
-    try {
-      std::vector<cl::Platform> platforms;
-      cl::Platform::get(&platforms);
-      std::vector<cl::Device> devices;
-      for (const auto& p : platforms) {  // a GPU first, else any device
-        std::vector<cl::Device> d;
-        try { p.getDevices(CL_DEVICE_TYPE_ALL, &d); } catch (const cl::Error&) { continue; }
-        for (const auto& dev : d) {
-          if (dev.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_GPU)
-            devices.insert(devices.begin(), dev);
-          else
-            devices.push_back(dev);
-        }
+    fallback_.reset();
+    const FoundDevice found = find_device();
+    fallback_reason_ = found.why;
+    if (fallback_reason_.empty()) {
+      try {
+        device_ = found.device;
+        context_ = cl::Context(device_);
+        queue_ = cl::CommandQueue(context_, device_, CL_QUEUE_PROFILING_ENABLE);
+      } catch (const cl::Error& e) {  // a device that cannot be used is the machine's problem, not the kernels'
+        fallback_reason_ = "OpenCL device " + found.device.getInfo<CL_DEVICE_NAME>() + " unusable (" + e.what() +
+                           ": error " + std::to_string(e.err()) + ")";
       }
-      if (devices.empty()) throw std::runtime_error("no OpenCL platform or device");
-      device_ = devices.front();
-      context_ = cl::Context(device_);
-      queue_ = cl::CommandQueue(context_, device_, CL_QUEUE_PROFILING_ENABLE);
-      program_ = cl::Program(context_, kKernels);
+    }
+    if (!fallback_reason_.empty()) {
+      say_fallback(name(), fallback_reason_);
+      fallback_ = std::make_unique<OctreeCpu>();
+      fallback_->prepare(scene, settings);
+      return;
+    }
+    code_path_ = "opencl: " + found.platform.getInfo<CL_PLATFORM_NAME>() + " / " + device_.getInfo<CL_DEVICE_NAME>();
+    // From here on every failure is a bug (the kernels, the host code): thrown, never rendered around.
+    const std::string& source = opencl_test_hooks().kernel_source ? *opencl_test_hooks().kernel_source : opencl_kernel_source();
+    std::string step;
+    try {
+      step = "clCreateProgramWithSource";
+      program_ = cl::Program(context_, source);
       // -cl-mad-enable only: -cl-fast-relaxed-math would let the compiler fold the rounding of exp2_16.
       std::ostringstream options;
       options << "-cl-mad-enable" << std::setprecision(10) << std::showpoint << " -DROUND_MAGIC=" << kRoundMagic << "f";
       for (int k = 0; k < 6; ++k) options << " -DEXP2_C" << k << "=" << kExp2Poly[k] << "f";
       if (half_) options << " -DHALF_STORAGE";
+      step = "clBuildProgram";
       try {
         program_.build(std::vector<cl::Device>{device_}, options.str().c_str());
       } catch (const cl::BuildError&) {
-        throw std::runtime_error("OpenCL program build failed: " + program_.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device_));
+        const std::string log = program_.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device_);
+        std::cerr << "fcv: rbf/" << name() << ": OpenCL build log on " << code_path_ << ":\n" << log << "\n";
+        throw std::runtime_error("rbf/" + name() + ": kernel build failed on " + code_path_ + ": " + log_excerpt(log));
       }
+      step = "clCreateKernel(reconstruct)";
       reconstruct_ = cl::Kernel(program_, "reconstruct");
+      step = "clCreateKernel(gradient)";
       gradient_ = cl::Kernel(program_, "gradient");
+      step = "uploading the octree";
       upload_octree();
-    } catch (const std::exception& e) {
-      static std::once_flag said;
-      std::call_once(said, [&] {
-        std::cerr << "fcv: rbf/" << (half_ ? "octree-opencl-half" : "octree-opencl") << ": OpenCL unavailable (" << e.what()
-                  << "); rendering with octree-cpu\n";
-      });
-      fallback_ = std::make_unique<OctreeCpu>();
-      fallback_->prepare(scene, settings);
+    } catch (const cl::Error& e) {
+      throw std::runtime_error("rbf/" + name() + ": " + step + " failed on " + code_path_ + ": " + e.what() + " (error " +
+                               std::to_string(e.err()) + ")");
     }
   }
 
   RenderOutput render() override {
     if (fallback_) {
       RenderOutput out = fallback_->render();
+      out.code_path = "cpu";
+      out.fallback = fallback_reason_;
       out.counters["opencl_fallback"] = 1;
       return out;
     }
@@ -201,6 +306,7 @@ class OctreeOpenCl : public Variant {
     }
     const std::size_t batches = first_batch.back();
     RenderOutput out;
+    out.code_path = code_path_;
     out.field.resize(frame.fragment_count());
     double kernel_ms = 0;
     if (batches > 0) {
@@ -262,8 +368,11 @@ class OctreeOpenCl : public Variant {
 
  private:
   static constexpr std::size_t kLocal = 8;  // work-items (batches of 16 fragments) per work-group
+  std::string name() const { return half_ ? "octree-opencl-half" : "octree-opencl"; }
   bool half_;
   int threads_ = 0;
+  std::string code_path_;        // "opencl: <platform> / <device>"
+  std::string fallback_reason_;  // non-empty: rendering with fallback_, and why
   LoadedRbfScene scene_;
   std::unique_ptr<Octree> octree_;
   std::unique_ptr<OctreeCpu> fallback_;
@@ -348,22 +457,22 @@ class OctreeOpenCl : public Variant {
 
 }  // namespace
 
-FCV_REGISTER_VARIANT(rbf_octree_opencl, "rbf", "octree-opencl",
+FCV_REGISTER_VARIANT_FOR_MODES(rbf_octree_opencl, "rbf", "octree-opencl",
                      "octree cell-wise reconstruction in OpenCL float16 kernels (slices, plane, isosurface gradient); "
-                     "falls back to octree-cpu without an OpenCL device",
-                     false, [] { return std::make_unique<OctreeOpenCl>(false); });
-FCV_REGISTER_VARIANT(rbf_octree_opencl_half, "rbf", "octree-opencl-half",
+                     "without an OpenCL device renders with octree-cpu and reports the fallback",
+                     false, kRbfRenderModes, [] { return std::make_unique<OctreeOpenCl>(false); });
+FCV_REGISTER_VARIANT_FOR_MODES(rbf_octree_opencl_half, "rbf", "octree-opencl-half",
                      "octree-opencl with centres and fragment positions stored as half floats (cell-local), float arithmetic",
-                     false, [] { return std::make_unique<OctreeOpenCl>(true); });
+                     false, kRbfRenderModes, [] { return std::make_unique<OctreeOpenCl>(true); });
 
 }  // namespace fcv::rbf
-#else  // !FCV_RBF_OPENCL: the same variant names, rendering with octree-cpu.
-#include "accelerated/rbf/octree_cpu.h"
-
-#include <iostream>
-#include <mutex>
-
+#else  // !FCV_RBF_OPENCL: the same variant names, rendering with octree-cpu and saying so.
 namespace fcv::rbf {
+
+const std::string& opencl_kernel_source() {
+  static const std::string none;
+  return none;
+}
 
 namespace {
 
@@ -371,32 +480,32 @@ class OctreeOpenClFallback : public Variant {
  public:
   explicit OctreeOpenClFallback(const char* name) : name_(name) {}
   void prepare(const Scene& scene, const RenderSettings& settings) override {
-    static std::once_flag said;
-    std::call_once(said, [&] {
-      std::cerr << "fcv: rbf/" << name_ << ": fcv was built without OpenCL (FCV_WITH_OPENCL=OFF); rendering with octree-cpu\n";
-    });
+    say_fallback(name_, kReason);
     cpu_.prepare(scene, settings);
   }
   RenderOutput render() override {
     RenderOutput out = cpu_.render();
+    out.code_path = "cpu";
+    out.fallback = kReason;
     out.counters["opencl_fallback"] = 1;
     return out;
   }
   std::size_t model_bytes() const override { return cpu_.model_bytes(); }
 
  private:
-  const char* name_;
+  static constexpr const char* kReason = "this build has no OpenCL (FCV_WITH_OPENCL=OFF)";
+  std::string name_;
   OctreeCpu cpu_;
 };
 
 }  // namespace
 
-FCV_REGISTER_VARIANT(rbf_octree_opencl, "rbf", "octree-opencl",
-                     "octree-opencl (this build has no OpenCL: renders with octree-cpu)", false,
-                     [] { return std::make_unique<OctreeOpenClFallback>("octree-opencl"); });
-FCV_REGISTER_VARIANT(rbf_octree_opencl_half, "rbf", "octree-opencl-half",
-                     "octree-opencl-half (this build has no OpenCL: renders with octree-cpu)", false,
-                     [] { return std::make_unique<OctreeOpenClFallback>("octree-opencl-half"); });
+FCV_REGISTER_VARIANT_FOR_MODES(rbf_octree_opencl, "rbf", "octree-opencl",
+                     "octree-opencl (this build has no OpenCL: renders with octree-cpu and reports the fallback)", false,
+                     kRbfRenderModes, [] { return std::make_unique<OctreeOpenClFallback>("octree-opencl"); });
+FCV_REGISTER_VARIANT_FOR_MODES(rbf_octree_opencl_half, "rbf", "octree-opencl-half",
+                     "octree-opencl-half (this build has no OpenCL: renders with octree-cpu and reports the fallback)", false,
+                     kRbfRenderModes, [] { return std::make_unique<OctreeOpenClFallback>("octree-opencl-half"); });
 
 }  // namespace fcv::rbf
 #endif  // FCV_RBF_OPENCL

@@ -117,8 +117,8 @@ class VtkGaussianPeer : public Variant {
 
 }  // namespace
 
-FCV_REGISTER_VARIANT(rbf_vtk_gaussian, "rbf", "vtk-gaussian",
+FCV_REGISTER_VARIANT_FOR_MODES(rbf_vtk_gaussian, "rbf", "vtk-gaussian",
                      "VTK vtkPointInterpolator + vtkGaussianKernel: the input points sampled at the reference's fragments",
-                     true, [] { return std::make_unique<VtkGaussianPeer>(); });
+                     true, kRbfRenderModes, [] { return std::make_unique<VtkGaussianPeer>(); });
 
 }  // namespace fcv::rbf

@@ -1,7 +1,9 @@
-// fcv compare BASELINE.json RESULTS.json [--max-slowdown F] [--max-error-growth F]
+// fcv compare BASELINE.json RESULTS.json [--max-slowdown F] [--max-abs-slowdown F] [--max-work-growth F]
+//             [--max-error-growth F] [--ignore-machine]
 #include "apps/fcv/command.h"
 #include "bench/runner/compare.h"
 #include "bench/runner/results_file.h"
+#include "core/error.h"
 
 #include <iostream>
 
@@ -16,7 +18,12 @@ struct CompareOptions {
 void compare_command(const CompareOptions& o) {
   const auto baseline = load_results(o.baseline);
   const auto results = load_results(o.results);
-  const Comparison c = compare_results(baseline, results, o.thresholds);
+  Comparison c;
+  try {
+    c = compare_results(baseline, results, o.thresholds);
+  } catch (const InputError& e) {  // the machines differ
+    fail_input(o.results, e.what());
+  }
   std::cout << format_comparison(c, o.thresholds);
   if (c.regression_count() > 0) command_exit_code() = 1;
 }
@@ -27,11 +34,19 @@ CommandRegistrar reg(70, [](CLI::App& app) {
   c->add_option("baseline", o->baseline, "baseline result file")->required();
   c->add_option("results", o->results, "new result file")->required();
   c->add_option("--max-slowdown", o->thresholds.max_slowdown,
-                "largest accepted slowdown factor (raw and relative to the reference); default 1.5")
+                "slowdown factor (median, minimum and relative to the reference, all of them) that is a regression; default 1.5")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--max-abs-slowdown", o->thresholds.max_abs_slowdown,
+                "slowdown of the minimum that is a regression even when the references slowed alike; default 2")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--max-work-growth", o->thresholds.max_work_growth,
+                "growth of a work counter (instructions included) that is a regression; default 1.1")
       ->check(CLI::PositiveNumber);
   c->add_option("--max-error-growth", o->thresholds.max_error_growth,
-                "largest accepted RMSE growth factor (1.25 = 1.9 dB PSNR); default 1.25")
+                "growth factor of the error (RMSE; 1.25 = 1.9 dB PSNR) that is a regression; default 1.25")
       ->check(CLI::PositiveNumber);
+  c->add_flag("--ignore-machine", o->thresholds.ignore_machine,
+              "compare files of different machines: judge work counters, errors and budgets, not times or instruction counts");
   c->callback([o] { compare_command(*o); });
 });
 

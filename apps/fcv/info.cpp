@@ -92,6 +92,10 @@ json describe(const Dataset& d) {
     out["point_attributes"] = pd;
     out["cell_attributes"] = cd;
     out["bytes"] = m->bytes();
+  } else if (const auto* p = d.picture()) {
+    out["dims"] = {p->image.width, p->image.height};
+    out["channels"] = "RGBA float, premultiplied";
+    out["bytes"] = p->image.bytes();
   } else if (const auto* t = d.table()) {
     out["rows"] = t->rows();
     json columns = json::array();

@@ -44,6 +44,8 @@ std::string dims_of(const Dataset& d) {
       std::snprintf(buf, sizeof buf, "%dx%dx%d", m->structured_dims[0], m->structured_dims[1], m->structured_dims[2]);
     else
       std::snprintf(buf, sizeof buf, "%zu points, %zu cells", m->points.size(), m->cell_count());
+  } else if (const auto* p = d.picture()) {
+    std::snprintf(buf, sizeof buf, "%dx%d", p->image.width, p->image.height);
   } else {
     const auto* t = d.table();
     std::snprintf(buf, sizeof buf, "%zu rows x %zu columns", t->rows(), t->columns.size());
@@ -55,6 +57,7 @@ std::string value_type_of(const Dataset& d) {
   if (const auto* v = d.volume()) return to_string(v->source_type);
   if (const auto* l = d.label_volume()) return to_string(l->source_type);
   if (const auto* m = d.mesh()) return std::to_string(m->point_data.size()) + " point + " + std::to_string(m->cell_data.size()) + " cell attributes";
+  if (d.picture()) return "RGBA float";
   return "mixed columns";
 }
 
@@ -62,6 +65,7 @@ std::size_t bytes_of(const Dataset& d) {
   if (const auto* v = d.volume()) return v->bytes();
   if (const auto* l = d.label_volume()) return l->labels.size() * sizeof(std::uint16_t);
   if (const auto* m = d.mesh()) return m->bytes();
+  if (const auto* p = d.picture()) return p->image.bytes();
   return d.table()->bytes();
 }
 

@@ -5,6 +5,7 @@
 #include "bench/runner/case_runner.h"
 #include "core/error.h"
 #include "core/files.h"
+#include "datasets/readers.h"
 
 #include <nlohmann/json.hpp>
 
@@ -17,7 +18,7 @@ namespace {
 struct RenderOptions {
   std::string scene;
   std::string variant;  // default: the scene's reference variant
-  std::string out;
+  std::vector<std::string> out;  // one file per output kind, chosen by extension
   std::string metrics;
   int repeat = 0;  // 0: time the one frame that is rendered anyway
   int threads = 0;
@@ -36,12 +37,44 @@ Case single_case(const RenderOptions& o) {
   return c;
 }
 
+// The output kind a file extension writes: .png/.exr the image, .csv the rows (a DOI column),
+// .vtp the polylines, .json the boxes of a layout.
+std::string kind_of_output_file(const std::string& file) {
+  const auto ext = std::filesystem::path(file).extension();
+  if (ext == ".png" || ext == ".exr") return "image";
+  if (ext == ".csv") return "rows";
+  if (ext == ".vtp") return "polylines";
+  if (ext == ".json") return "boxes";
+  fail_input(file, "--out: expected .png or .exr (image), .csv (per-row values), .vtp (polylines) or .json (boxes)");
+}
+
+void check_output_present(const RenderOutput& out, const std::string& file, const std::string& variant) {
+  const std::string kind = kind_of_output_file(file);
+  const bool present = kind == "image" ? !out.image.pixels.empty() : kind == "rows" ? !out.rows.empty()
+                       : kind == "polylines" ? !out.polylines.empty() : !out.boxes.empty();
+  if (!present) fail_input(file, "--out: variant '" + variant + "' produced no " + kind + " output");
+}
+
+void write_output(const RenderOutput& out, const std::string& file) {
+  const std::string kind = kind_of_output_file(file);
+  if (kind == "image") {
+    write_image(out.image, file);
+  } else if (kind == "rows") {
+    Table t;
+    t.columns.push_back(Column{out.rows_name, true, out.rows, {}});
+    write_csv(t, file);
+  } else if (kind == "polylines") {
+    write_vtp(out.polylines, file);
+  } else {
+    nlohmann::json boxes = nlohmann::json::array();
+    for (const auto& b : out.boxes) boxes.push_back({{"id", b.id}, {"x0", b.x0}, {"y0", b.y0}, {"x1", b.x1}, {"y1", b.y1}});
+    write_text_atomically(file, nlohmann::json{{"boxes", boxes}}.dump(2) + "\n");
+  }
+}
+
 void run_render(RenderOptions o) {
   if (o.variant.empty()) o.variant = Scene::load(o.scene).reference;
-  if (!o.out.empty()) {  // fail on a bad extension before the (possibly long) render
-    const auto ext = std::filesystem::path(o.out).extension();
-    if (ext != ".png" && ext != ".exr") fail_input(o.out, "--out: expected a .png or .exr file");
-  }
+  for (const auto& f : o.out) kind_of_output_file(f);  // fail on a bad extension before the (possibly long) render
   const Case c = single_case(o);
   VariantRegistry::find(c.scene.technique, o.variant);  // unknown variant: InputError listing the known ones
   CaseRunSettings settings;
@@ -57,13 +90,11 @@ void run_render(RenderOptions o) {
     throw std::runtime_error(message);  // an internal failure: exit 3
   }
   std::cerr << "fcv render: " << c.scene.technique << "/" << o.variant;
-  if (result.images.count(o.variant)) std::cerr << " " << c.scene.width << "x" << c.scene.height;
+  if (!result.outputs.at(o.variant).image.pixels.empty()) std::cerr << " " << c.scene.width << "x" << c.scene.height;
   std::cerr << " in " << record["time_ms"]["median"].get<double>() << " ms\n";
-  if (!o.out.empty()) {
-    auto it = result.images.find(o.variant);
-    if (it == result.images.end()) fail_input(o.out, "--out: variant '" + o.variant + "' renders no image");
-    write_image(it->second, o.out);
-  }
+  const RenderOutput& out = result.outputs.at(o.variant);
+  for (const auto& f : o.out) check_output_present(out, f, o.variant);  // nothing is written unless all can be
+  for (const auto& f : o.out) write_output(out, f);
   if (!o.metrics.empty()) write_text_atomically(o.metrics, record.dump(2) + "\n");
   if (!record["within_budget"].get<bool>()) {  // the record, if asked for, is written: it says why
     std::string why;
@@ -79,7 +110,7 @@ CommandRegistrar reg(40, [](CLI::App& app) {
   auto* c = app.add_subcommand("render", "render one scene with one variant");
   c->add_option("scene", o->scene, "scene file (JSON)")->required();
   c->add_option("--variant", o->variant, "variant name (fcv list variants); default: the scene's reference (\"reference\", or its \"reference\" field)");
-  c->add_option("--out", o->out, "output image, .png or .exr");
+  c->add_option("--out", o->out, "output file, once per output kind: .png/.exr image, .csv per-row values (DOI), .vtp polylines, .json boxes");
   c->add_option("--metrics", o->metrics, "write one result record (time, error against the reference) as JSON");
   c->add_option("--repeat", o->repeat, "timed frames after the first (default 0: the first frame's time)")
       ->check(CLI::NonNegativeNumber);

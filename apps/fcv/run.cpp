@@ -1,6 +1,7 @@
-// fcv run SUITE [--out RESULTS.json] [--repeat N] [--threads N] [--images DIR]
+// fcv run SUITE [--out RESULTS.json] [--repeat N] [--threads N] [--images DIR] [--shard K/N]
 #include "apps/fcv/command.h"
 #include "bench/runner/runner.h"
+#include "bench/runner/shard.h"
 #include "bench/runner/suite.h"
 #include "core/error.h"
 #include "core/files.h"
@@ -16,6 +17,7 @@ struct RunCommandOptions {
   int repeat = -1;  // -1: the suite's
   int threads = 0;
   std::string images;
+  std::string shard;  // "K/N"; empty: from SLURM_ARRAY_TASK_ID / _COUNT when set, else the whole suite
 };
 
 void require_folder_of(const std::filesystem::path& file, const std::string& option) {
@@ -24,8 +26,12 @@ void require_folder_of(const std::filesystem::path& file, const std::string& opt
 }
 
 void run_command(const RunCommandOptions& o) {
-  const Suite suite = load_suite(find_suite_file(o.suite));
-  const std::filesystem::path out = std::filesystem::path(o.out.empty() ? suite.name + "-results.json" : o.out);
+  Suite suite = load_suite(find_suite_file(o.suite));
+  const std::optional<Shard> shard = o.shard.empty() ? shard_from_environment() : std::optional<Shard>(parse_shard(o.shard));
+  const nlohmann::json shard_info = shard ? select_shard(suite, *shard) : nlohmann::json();
+  std::string default_out = suite.name + "-results.json";
+  if (shard) default_out = suite.name + "-results-" + std::to_string(shard->index) + "of" + std::to_string(shard->count) + ".json";
+  const std::filesystem::path out = std::filesystem::path(o.out.empty() ? default_out : o.out);
   require_folder_of(out, "--out");
   RunOptions options;
   options.threads = o.threads;
@@ -35,8 +41,13 @@ void run_command(const RunCommandOptions& o) {
     options.images_dir = o.images;
     std::filesystem::create_directories(options.images_dir);
   }
-  std::cerr << "fcv run: suite '" << suite.name << "' (" << suite.file.string() << "): " << suite.cases.size() << " cases\n";
-  const nlohmann::json results = run_suite(suite, options);
+  std::cerr << "fcv run: suite '" << suite.name << "' (" << suite.file.string() << "): " << suite.cases.size() << " cases";
+  if (shard)
+    std::cerr << " of " << shard_info["suite_cases"].get<std::size_t>() << ", shard " << shard->index << "/" << shard->count
+              << " (" << shard->source << ")";
+  std::cerr << "\n";
+  nlohmann::json results = run_suite(suite, options);
+  if (shard) results["shard"] = shard_info;
   write_text_atomically(out, results.dump(2) + "\n");
   std::cerr << "fcv run: wrote " << results["records"].size() << " records to " << out.string() << "\n";
   const auto failures = budget_failures(results);
@@ -54,6 +65,9 @@ CommandRegistrar reg(60, [](CLI::App& app) {
   c->add_option("--repeat", o->repeat, "timed frames per variant after the warm-up (default: the suite's)")
       ->check(CLI::NonNegativeNumber);
   c->add_option("--images", o->images, "also write each case's images to DIR/<case>/<variant>.png");
+  c->add_option("--shard", o->shard,
+                "run shard K of N: the cases i (0-based, sweep points included) with i mod N = K-1; default from "
+                "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT when set (fcv merge joins the shards)");
   add_threads_option(c, o->threads);
   c->callback([o] { run_command(*o); });
 });

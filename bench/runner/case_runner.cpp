@@ -1,6 +1,7 @@
 #include "bench/runner/case_runner.h"
 
 #include "bench/runner/error_metrics.h"
+#include "bench/runner/instructions.h"
 #include "bench/runner/timing.h"
 #include "core/error.h"
 #include "core/registry.h"
@@ -84,6 +85,17 @@ void time_rounds(std::vector<Slot>& slots, const CaseRunSettings& settings) {
       if (s.ok()) s.samples = {s.warmup_ms};
 }
 
+// Instructions of one steady frame of each variant, at 1 thread (reproducible to ~0.1%:
+// bench/runner/instructions.h), into its counters; when they cannot be counted, the record says why.
+void count_case_instructions(const Case& c, std::vector<Slot>& slots) {
+  for (auto& s : slots) {
+    if (!s.ok()) continue;
+    std::string why;
+    if (const auto n = count_instructions(c.scene, s.name, 1, &why)) s.first.counters["instructions"] = *n;
+    else s.first.details["instructions_not_counted"] = why;
+  }
+}
+
 void write_images(const Case& c, const std::vector<Slot>& slots, const std::filesystem::path& dir) {
   const auto case_dir = dir / file_name_for(c.name);
   std::filesystem::create_directories(case_dir);
@@ -116,6 +128,7 @@ CaseResult run_case(const Case& c, const CaseRunSettings& settings) {
   for (std::size_t i = 1; i < slots.size(); ++i)
     guarded(slots[i], [&] { errors[i] = compare_outputs(reference.first, slots[i].first, context.outputs); });
   time_rounds(slots, case_settings);
+  if (c.count_instructions) count_case_instructions(c, slots);
   if (!settings.images_dir.empty()) write_images(c, slots, settings.images_dir);
 
   CaseResult result;
@@ -138,7 +151,7 @@ CaseResult run_case(const Case& c, const CaseRunSettings& settings) {
     m.code_path = s.first.code_path;
     m.fallback = s.first.fallback;
     result.records.push_back(s.ok() ? measured_record(context, m) : failed_record(context, s.name, s.peer, s.failure, s.bad_input));
-    if (s.ok() && !s.first.image.pixels.empty()) result.images[s.name] = std::move(s.first.image);
+    if (s.ok()) result.outputs[s.name] = std::move(s.first);
   }
   return result;
 }

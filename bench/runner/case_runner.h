@@ -25,7 +25,7 @@ struct CaseRunSettings {
 
 struct CaseResult {
   std::vector<nlohmann::json> records;  // one per variant, the reference first
-  std::map<std::string, Image> images;  // warm-up frame of each variant that produced an image
+  std::map<std::string, RenderOutput> outputs;  // the warm-up frame of each variant that did not fail
 };
 
 CaseResult run_case(const Case& c, const CaseRunSettings& settings);

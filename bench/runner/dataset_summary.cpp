@@ -20,6 +20,8 @@ nlohmann::json dataset_summary(const DatasetRef& ref) {
     if (m->is_structured()) s["dims"] = {m->structured_dims[0], m->structured_dims[1], m->structured_dims[2]};
     return s;
   }
+  if (const auto* p = d->picture())
+    return {{"kind", "image"}, {"dims", {p->image.width, p->image.height}}, {"bytes", p->image.bytes()}};
   const auto* t = d->table();
   return {{"kind", "table"}, {"rows", t->rows()}, {"columns", t->columns.size()}, {"bytes", t->bytes()}};
 }

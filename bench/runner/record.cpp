@@ -37,7 +37,10 @@ nlohmann::json base_record(const CaseContext& c, const std::string& variant, boo
       {"peer", peer},           {"dataset", c.dataset},     {"dataset_size", c.dataset_size},
       {"params", c.params},     {"threads", c.threads},
   };
-  if (c.sweep) r["sweep"] = {{"group", c.sweep->group}, {"field", c.sweep->field}, {"value", c.sweep->value}};
+  if (c.sweep) {
+    r["sweep"] = {{"group", c.sweep->group}, {"field", c.sweep->field}, {"value", c.sweep->value}};
+    if (!c.sweep->kind.empty()) r["sweep"]["kind"] = c.sweep->kind;
+  }
   return r;
 }
 

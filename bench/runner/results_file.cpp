@@ -44,9 +44,20 @@ std::vector<std::string> record_problems(const nlohmann::json& r) {
   else if (!r["error"].is_null()) {
     if (!r["error"].is_object()) out.push_back("error: expected an object or null");
     else
-      for (auto it = r["error"].begin(); it != r["error"].end(); ++it)
-        if (!it.value().is_number()) out.push_back("error." + it.key() + ": expected a number");
+      for (auto it = r["error"].begin(); it != r["error"].end(); ++it) {
+        // A metric of a non-finite output is written as null; "nonfinite" says how many values and where.
+        if (it.key() == "nonfinite") {
+          if (!it.value().is_object()) out.push_back("error.nonfinite: expected an object {\"count\", \"first\"}");
+        } else if (!it.value().is_number() && !it.value().is_null()) {
+          out.push_back("error." + it.key() + ": expected a number (or null when not finite)");
+        }
+      }
   }
+  // Fields of newer records, checked when present (older files lack them).
+  for (const char* k : {"output", "primary_metric", "code_path", "fallback"})
+    if (r.contains(k)) need(out, r, "", k, is_string, "a string");
+  if (r.contains("metrics")) need(out, r, "", "metrics", is_object, "an object of metric descriptions");
+  if (r.contains("threads")) need(out, r, "", "threads", is_count, "a count");
   need(out, r, "", "budget", is_object, "an object");
   need(out, r, "", "within_budget", is_bool, "true or false");
   need(out, r, "", "model_bytes", is_count, "a count");
@@ -66,6 +77,19 @@ std::vector<std::string> results_problems(const nlohmann::json& results) {
   if (results.contains("machine") && results["machine"].is_object()) {
     need(out, results["machine"], "machine.", "cpu", is_string, "a string");
     need(out, results["machine"], "machine.", "threads", is_count, "a count");
+  }
+  if (results.contains("shard")) {  // a shard of a run (bench/runner/shard.h)
+    need(out, results, "", "shard", is_object, "an object");
+    if (results["shard"].is_object()) {
+      const auto& sh = results["shard"];
+      need(out, sh, "shard.", "index", is_count, "a count");
+      need(out, sh, "shard.", "count", is_count, "a count");
+      need(out, sh, "shard.", "cases", is_array, "an array of case names");
+      need(out, sh, "shard.", "case_indices", is_array, "an array of case indices");
+      if (is_count(sh.value("index", nlohmann::json())) && is_count(sh.value("count", nlohmann::json())) &&
+          (sh["index"].get<long long>() < 1 || sh["index"].get<long long>() > sh["count"].get<long long>()))
+        out.push_back("shard.index: expected 1 to shard.count, got " + sh["index"].dump());
+    }
   }
   need(out, results, "", "records", is_array, "an array");
   if (!results.contains("records") || !results["records"].is_array()) return out;

@@ -28,12 +28,17 @@ void set_json_path(nlohmann::json& doc, const std::string& path, const nlohmann:
     const std::size_t dot = path.find('.', start);
     const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (key.empty()) throw InputError("field path '" + path + "': empty component");
-    if (!node->is_object()) *node = nlohmann::json::object();
+    // A numeric component indexes an existing array ("image.0"); anything else names an object's key.
+    const bool index = node->is_array() && key.find_first_not_of("0123456789") == std::string::npos;
+    if (index && std::stoul(key) >= node->size())
+      throw InputError("field path '" + path + "': index " + key + " beyond the array's " + std::to_string(node->size()) + " elements");
+    if (!index && !node->is_object()) *node = nlohmann::json::object();
+    nlohmann::json& child = index ? (*node)[std::stoul(key)] : (*node)[key];
     if (dot == std::string::npos) {
-      (*node)[key] = value;
+      child = value;
       return;
     }
-    node = &(*node)[key];
+    node = &child;
     start = dot + 1;
   }
 }
@@ -134,28 +139,16 @@ std::vector<std::string> case_variants(const JsonFields& c, const std::string& t
   return names;
 }
 
-// "budget_from_sweep": {"max_rel_max": 1.0} sets each point's budget key to factor x the sweep value.
-void apply_budget_from_sweep(const JsonFields& c, nlohmann::json& budget, double value) {
-  if (!c.has("budget_from_sweep")) return;
-  const JsonFields b = c.child("budget_from_sweep");
-  for (auto it = b.json().begin(); it != b.json().end(); ++it) {
-    if (!is_budget_key(it.key())) b.fail(it.key(), "expected <metric>_min or <metric>_max with a metric of: " + error_metric_list());
-    if (!it.value().is_number()) b.fail(it.key(), "expected a factor (number) that multiplies the sweep value");
-    budget[it.key()] = it.value().get<double>() * value;
-  }
-}
-
 Case make_case(const std::string& name, const nlohmann::json& scene_json, const std::filesystem::path& scene_file,
                const JsonFields& c, const std::string& reference, const std::vector<std::string>& variants,
-               std::optional<double> sweep_value) {
+               const nlohmann::json* point_budget) {
   Case k;
   k.name = name;
   k.scene = Scene::parse(scene_json, scene_file);
   k.reference = reference;
   k.variants = variants;
-  k.budget = c.has("budget") ? c.json().at("budget") : k.scene.budget;
+  k.budget = point_budget ? *point_budget : c.has("budget") ? c.json().at("budget") : k.scene.budget;
   if (!k.budget.is_object()) c.fail("budget", "expected an object of <metric>_min / <metric>_max entries");
-  if (sweep_value) apply_budget_from_sweep(c, k.budget, *sweep_value);
   check_budget(c, k.budget);
   k.scene.budget = k.budget;
   k.scene.json["budget"] = k.budget;
@@ -175,8 +168,10 @@ std::vector<Case> per_thread_count(const JsonFields& c, Case k) {
       c.fail("threads", "expected thread counts in [0, 4096] (0 = all cores), got " + n.dump());
     Case x = k;
     x.threads = int(n.get<long>());
-    x.name = k.name + "@" + (*x.threads == 0 ? std::string("all") : std::to_string(*x.threads) + "t");
-    if (x.sweep) x.sweep->group += "@" + (*x.threads == 0 ? std::string("all") : std::to_string(*x.threads) + "t");
+    std::string suffix = "@all";
+    if (*x.threads != 0) suffix = "@" + std::to_string(*x.threads) + "t";
+    x.name += suffix;
+    if (x.sweep) x.sweep->group += suffix;
     out.push_back(std::move(x));
   }
   return out;
@@ -207,7 +202,7 @@ Suite parse_suite_file(const nlohmann::json& j, const std::filesystem::path& fil
       include_cases(c, file, stack, s.cases);
       continue;
     }
-    c.warn_unknown({"name", "scene", "override", "variants", "reference", "budget", "budget_from_sweep", "sweep", "description",
+    c.warn_unknown({"name", "scene", "override", "variants", "reference", "budget", "sweep", "description",
                     "repeat", "threads", "count_instructions"});
     const std::string name = c.string("name");
     auto [scene_json, scene_file] = case_scene_source(c, file);
@@ -220,21 +215,42 @@ Suite parse_suite_file(const nlohmann::json& j, const std::filesystem::path& fil
       return t ? t->mode_of(scene_json, scene_file.string()).reference : std::string("reference");
     }()));
     const auto variants = case_variants(c, technique, mode, reference);
-    if (c.has("budget_from_sweep") && !c.has("sweep")) c.fail("budget_from_sweep", "only a sweep case can set its budget from the sweep value");
     if (!c.has("sweep")) {
-      for (auto& k : per_thread_count(c, make_case(name, scene_json, scene_file, c, reference, variants, std::nullopt)))
+      for (auto& k : per_thread_count(c, make_case(name, scene_json, scene_file, c, reference, variants, nullptr)))
         s.cases.push_back(std::move(k));
       continue;
     }
     const JsonFields sweep = c.child("sweep");
-    sweep.warn_unknown({"field", "from", "to", "step", "values"});
+    sweep.warn_unknown({"field", "from", "to", "step", "values", "budgets", "kind", "also", "format"});
     const std::string field = sweep.string("field");
-    for (double value : sweep_values(sweep)) {
+    // "also": more paths that take the same value ("image.1" with "image.0"); "format": the value is
+    // written as this string with "{}" replaced by the number ("marschner-lobb:size={}").
+    std::vector<std::string> also;
+    if (sweep.has("also")) {
+      const auto& a = sweep.json().at("also");
+      if (!a.is_array()) sweep.fail("also", "expected an array of field paths");
+      for (const auto& x : a) {
+        if (!x.is_string()) sweep.fail("also", "expected field paths (strings), got " + x.dump());
+        also.push_back(x.get<std::string>());
+      }
+    }
+    const std::string format = sweep.string("format", "");
+    if (sweep.has("format") && format.find("{}") == std::string::npos) sweep.fail("format", "expected a string with {} where the value goes");
+    const std::vector<double> values = sweep_values(sweep);
+    // "budgets": one budget per value (replacing the case's "budget" at that point).
+    const nlohmann::json* budgets = sweep.has("budgets") ? &sweep.json().at("budgets") : nullptr;
+    if (budgets && (!budgets->is_array() || budgets->size() != values.size()))
+      sweep.fail("budgets", "expected an array of " + std::to_string(values.size()) + " budget objects, one per sweep value");
+    for (std::size_t vi = 0; vi < values.size(); ++vi) {
+      const double value = values[vi];
       nlohmann::json point = scene_json;
       const bool integral = value == std::floor(value) && std::abs(value) < 1e15;
-      set_json_path(point, field, integral ? nlohmann::json(long(value)) : nlohmann::json(value));
-      Case k = make_case(sweep_case_name(name, value), point, scene_file, c, reference, variants, value);
-      k.sweep = SweepPoint{name, field, value};
+      nlohmann::json v = integral ? nlohmann::json(long(value)) : nlohmann::json(value);
+      if (!format.empty()) v = std::string(format).replace(format.find("{}"), 2, v.dump());
+      for (const auto& path : also) set_json_path(point, path, v);
+      set_json_path(point, field, v);
+      Case k = make_case(sweep_case_name(name, value), point, scene_file, c, reference, variants, budgets ? &(*budgets)[vi] : nullptr);
+      k.sweep = SweepPoint{name, field, value, sweep.string("kind", "")};
       for (auto& x : per_thread_count(c, std::move(k))) s.cases.push_back(std::move(x));
     }
   }

@@ -18,6 +18,7 @@ struct SweepPoint {
   std::string group;   // the sweep case's name, shared by all its points
   std::string field;   // JSON path in the scene: "camera.azimuth"
   double value = 0;
+  std::string kind;    // "growth": the swept field is a problem size (the report fits exponents); else empty
 };
 
 struct Case {

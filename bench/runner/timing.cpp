@@ -1,5 +1,7 @@
 #include "bench/runner/timing.h"
 
+#include "bench/runner/instructions.h"
+
 #include <algorithm>
 #include <chrono>
 
@@ -7,7 +9,10 @@ namespace fcv {
 
 double time_frame(Variant& variant, RenderOutput& out) {
   const auto t0 = std::chrono::steady_clock::now();
-  out = variant.render();
+  {
+    const CountedFrame counted;  // instructions of this frame, when asked (bench/runner/instructions.h)
+    out = variant.render();
+  }
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 

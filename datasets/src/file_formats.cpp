@@ -1,6 +1,8 @@
 // Which reader or writer a file name calls for.
 #include "core/error.h"
 #include "datasets/readers.h"
+
+#include <cmath>
 #include "datasets/registry.h"
 
 #include <algorithm>
@@ -29,7 +31,23 @@ bool is_plot3d(const fs::path& path) {
   return ext == ".bin" && lower(path.stem().string()).find("xyz") != std::string::npos;
 }
 
-const char* const kReadable = ".nhdr .nrrd .mhd .mha .nii .nii.gz .vtk .vti .vts .vtr .vtu .vtp .xyz/.x/*xyz.bin (PLOT3D) .ex2 .exo .e .csv";
+const char* const kReadable = ".nhdr .nrrd .mhd .mha .nii .nii.gz .vtk .vti .vts .vtr .vtu .vtp .xyz/.x/*xyz.bin (PLOT3D) .ex2 .exo .e .csv .png .jpg .jpeg .tif .tiff .exr";
+
+// A 2D image through OpenImageIO (core/image.h), its values checked: an EXR may hold NaN or inf.
+Picture read_picture(const fs::path& path) {
+  Picture p;
+  p.name = path.stem().string();
+  p.image = read_image(path);
+  std::size_t bad = 0, first = 0;
+  for (std::size_t i = 0; i < p.image.pixels.size(); ++i)
+    if (!std::isfinite(p.image.pixels[i]) && bad++ == 0) first = i;
+  if (bad) {
+    const std::size_t px = first / 4;
+    fail_input(path.string(), std::to_string(bad) + " NaN/Inf values, the first at pixel (" + std::to_string(px % std::size_t(p.image.width)) +
+                                  ", " + std::to_string(px / std::size_t(p.image.width)) + "): expected finite colours");
+  }
+  return p;
+}
 
 }  // namespace
 
@@ -43,6 +61,7 @@ std::string format_of_file(const fs::path& path) {
   if (is_plot3d(path)) return "plot3d";
   if (ext == ".ex2" || ext == ".exo" || ext == ".e" || ext == ".exii") return "exodus";
   if (ext == ".csv") return "csv";
+  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tif" || ext == ".tiff" || ext == ".exr") return "image";
   fail_input(path.string(), "unknown file type '" + (ext.empty() ? path.filename().string() : ext) + "', expected one of " + kReadable);
 }
 
@@ -54,7 +73,8 @@ Data read_file_as(const fs::path& path, VoxelKind kind) {
   if (format == "nifti") return read_nifti(path, kind);
   if (format == "vtk-legacy") return read_vtk_legacy(path, kind);
   if (format == "vtk-xml") return read_vtk_xml(path, kind);
-  if (kind == VoxelKind::Labels) fail_input(path.string(), "a " + format + " file holds a mesh or table, expected a label volume");
+  if (kind == VoxelKind::Labels) fail_input(path.string(), "a " + format + " file holds a mesh, table or image, expected a label volume");
+  if (format == "image") return read_picture(path);
   if (format == "plot3d") return read_plot3d(path, plot3d_q_file(path));
   if (format == "exodus") return read_exodus(path);
   return read_csv(path);
@@ -73,7 +93,7 @@ void write_data_file(const Dataset& dataset, const fs::path& path) {
   const std::string ext = extension_of(path);
   const std::string kind = dataset.kind();
   auto wrong = [&](const std::string& suitable) {
-    fail_input(path.string(), "cannot write " + std::string(kind == "labels" ? "a label volume" : kind == "volume" ? "a volume" : kind == "table" ? "a table" : "a " + kind + " mesh") +
+    fail_input(path.string(), "cannot write " + std::string(kind == "labels" ? "a label volume" : kind == "volume" ? "a volume" : kind == "table" ? "a table" : kind == "image" ? "an image" : "a " + kind + " mesh") +
                                   " as '" + (ext.empty() ? path.filename().string() : ext) + "', expected " + suitable);
   };
   if (const Volume* v = dataset.volume()) {
@@ -90,6 +110,10 @@ void write_data_file(const Dataset& dataset, const fs::path& path) {
     if (ext == ".vtu") return write_vtu(*m, path);
     if (ext == ".vts" && m->is_structured()) return write_vts(*m, path);
     wrong(m->is_structured() ? ".vts or .vtu" : ".vtu (a .vts holds curvilinear grids only)");
+  }
+  if (const Picture* p = dataset.picture()) {
+    if (ext == ".png" || ext == ".exr") return write_image(p->image, path);
+    wrong(".png or .exr");
   }
   if (ext == ".csv") return write_csv(*dataset.table(), path);
   wrong(".csv");

@@ -4,11 +4,17 @@
 // optionally supersample (aa=N: N^3 samples per voxel, mean density / majority label).
 #include "datasets/procedural.h"
 
+#include "datasets/param_reader.h"
+
 #include "core/error.h"
 #include "core/parallel.h"
 #include "datasets/phantoms.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <map>
 
 namespace fcv {
@@ -36,6 +42,10 @@ const Generator kGenerators[] = {
      "size, range, damping, iterations, tolerance, ball"},
     {"basins-labels", "labels",
      "labels of basins: 1..5 basin of attractor i, 6..10 a small ball around attractor i, 0 no convergence"},
+    {"table", "table",
+     "table of chained correlations (parallel coordinates, angular brushes with analytic answers): x0 = u0, "
+     "x[k+1] = (1-mix) x[k] + mix u[k+1] for even k, 1 - that for odd k, u i.i.d. uniform [0,1); "
+     "rows, dims, mix, seed, nan (fraction of NaN cells), text=1 adds a text column 'id'"},
 };
 
 const Generator* find_generator(const std::string& name) {
@@ -134,6 +144,73 @@ void parse_inline(const std::string& text, ProceduralParams& params, const std::
   }
 }
 
+
+// ---- "table": procedural table with chained correlations (datasets/procedural.h ProceduralTable)
+
+// A uniform number in [0, 1) for (seed, stream, column, row): splitmix64 of the packed key, so
+// any cell is computed on its own (parallel generation, results independent of threads).
+double table_uniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t column, std::uint64_t row) {
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull ^ (stream << 62) ^ (column << 40) ^ row;
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return double(z >> 11) * 0x1.0p-53;
+}
+
+
+}  // namespace
+
+ProceduralTable procedural_table_from_params(const ProceduralParams& params, const std::string& where) {
+  ParamReader r(params, "table", where);
+  ProceduralTable t;
+  t.rows = std::size_t(r.integer("rows", 10000, 1, 100000000));
+  t.dims = int(r.integer("dims", 8, 2, 1000));
+  t.mix = r.number("mix", 0.5, 0, 1);
+  t.seed = std::uint64_t(r.integer("seed", 1, 0, 1000000000));
+  t.nan_fraction = r.number("nan", 0, 0, 0.999);
+  t.text = r.integer("text", 0, 0, 1) != 0;
+  t.parameters = r.finish();
+  return t;
+}
+
+Table ProceduralTable::generate(const std::string& name) const {
+  Table table;
+  table.name = name;
+  table.columns.resize(std::size_t(dims) + (text ? 1 : 0));
+  for (int k = 0; k < dims; ++k) {
+    table.columns[std::size_t(k)].name = "x" + std::to_string(k);
+    table.columns[std::size_t(k)].values.resize(rows);
+  }
+  constexpr std::size_t kBlock = 1 << 14;
+  parallel_for(0, (rows + kBlock - 1) / kBlock, 0, [&](std::size_t b) {
+    for (std::size_t i = b * kBlock; i < std::min(rows, (b + 1) * kBlock); ++i) {
+      double x = value_chain_start(i);
+      for (int k = 0; k < dims; ++k) {
+        if (k > 0) x = value_chain_next(x, k - 1, i);
+        const bool missing = nan_fraction > 0 && table_uniform(seed, 1, std::uint64_t(k), i) < nan_fraction;
+        table.columns[std::size_t(k)].values[i] = missing ? std::numeric_limits<double>::quiet_NaN() : x;
+      }
+    }
+  });
+  if (text) {
+    Column& id = table.columns.back();
+    id.name = "id";
+    id.numeric = false;
+    id.text.resize(rows);
+    for (std::size_t i = 0; i < rows; ++i) id.text[i] = "row" + std::to_string(i);
+  }
+  return table;
+}
+
+double ProceduralTable::uniform(int column, std::size_t row) const { return table_uniform(seed, 0, std::uint64_t(column), row); }
+double ProceduralTable::value_chain_start(std::size_t row) const { return uniform(0, row); }
+double ProceduralTable::value_chain_next(double x, int k, std::size_t row) const {
+  const double y = (1 - mix) * x + mix * uniform(k + 1, row);
+  return k % 2 == 0 ? y : 1 - y;
+}
+
+namespace {
 }  // namespace
 
 std::vector<DatasetEntry> procedural_entries() {
@@ -150,6 +227,7 @@ std::vector<DatasetEntry> procedural_entries() {
     else if (n == "gaussian-blob") e.parameters = gaussian_blob_from_params({}).parameters;
     else if (n == "ramp") e.parameters = ramp_from_params({}).parameters;
     else if (n == "marschner-lobb") e.parameters = marschner_lobb_from_params({}).parameters;
+    else if (n == "table") e.parameters = procedural_table_from_params({}).parameters;
     else e.parameters = basins_from_params({}, n).parameters;
     out.push_back(std::move(e));
   }
@@ -193,6 +271,10 @@ Dataset make_procedural(const std::string& name_in, const ProceduralParams& para
     const MarschnerLobb ml = marschner_lobb_from_params(params, where);
     finish(ml.parameters);
     ds.data = sample_field(ml.grid, ds.name, [&](const Eigen::Vector3d& p) { return ml.value(p); });
+  } else if (name == "table") {
+    const ProceduralTable t = procedural_table_from_params(params, where);
+    finish(t.parameters);
+    ds.data = t.generate(ds.name);
   } else {  // basins, basins-labels
     const Basins b = basins_from_params(params, name, where);
     finish(b.parameters);

@@ -47,6 +47,7 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLGenericDataObjectReader.h>
 #include <vtkXMLImageDataWriter.h>
+#include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLStructuredGridWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 #include <vtkZLibDataCompressor.h>
@@ -767,6 +768,39 @@ void write_vtu(const Mesh& mesh, const fs::path& path) {
   grid->SetCells(types, cells);
   add_attributes(mesh, grid);
   write_xml<vtkXMLUnstructuredGridWriter>(grid, path);
+}
+
+void write_vtp(const std::vector<Polyline>& lines, const fs::path& path) {
+  if (path.extension() != ".vtp") fail_input(path.string(), "expected a .vtp file name");
+  vtkNew<vtkPolyData> poly;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> cells;
+  std::map<std::string, vtkSmartPointer<vtkDoubleArray>> arrays;  // per-point attributes, by name
+  for (const auto& l : lines)
+    for (const auto& [name, values] : l.attributes) {
+      if (values.size() != l.points.size())
+        fail_input(path.string(), "polyline attribute '" + name + "': " + std::to_string(values.size()) + " values for " +
+                                      std::to_string(l.points.size()) + " points");
+      if (!arrays.count(name)) {
+        arrays[name] = vtkSmartPointer<vtkDoubleArray>::New();
+        arrays[name]->SetName(name.c_str());
+      }
+    }
+  for (const auto& l : lines) {
+    cells->InsertNextCell(vtkIdType(l.points.size()));
+    for (std::size_t i = 0; i < l.points.size(); ++i) {
+      cells->InsertCellPoint(points->InsertNextPoint(l.points[i].data()));
+      for (auto& [name, array] : arrays) {
+        auto it = l.attributes.find(name);
+        array->InsertNextValue(it == l.attributes.end() ? std::nan("") : it->second[i]);  // a line without it: NaN
+      }
+    }
+  }
+  poly->SetPoints(points);
+  poly->SetLines(cells);
+  for (auto& [name, array] : arrays) poly->GetPointData()->AddArray(array);
+  write_xml<vtkXMLPolyDataWriter>(poly, path);
 }
 
 }  // namespace fcv

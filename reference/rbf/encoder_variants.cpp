@@ -6,9 +6,13 @@
 //    frame time is the encoding time) and returns the model's full sum at the same points, so
 //    the record's error is the encoding error relative to the input's value range. Counters:
 //    rbfs, rounds, input_points, input_bytes, lm_rejected, tolerance_met; "details" holds the
-//    encoder's error-vs-count trajectory.
+//    encoder's error-vs-count trajectory and its stop reason. The record's error against "input"
+//    is the very measure the tolerance bounds (full sums at every input point, relative to the
+//    input's range), so a case budget of <criterion>_rel_max = tolerance (bench/suites/rbf.json)
+//    fails exactly the encodings that stopped short of it (tolerance_met = 0).
 // The rendering variants of "rbf" reject "mode": "encode", and these two reject the others.
 #include "core/registry.h"
+#include "reference/rbf/rbf_scene.h"
 #include "datasets/registry.h"
 #include "reference/rbf/encoder.h"
 #include "reference/rbf/scalar_points.h"
@@ -64,7 +68,8 @@ class Encoder : public Variant {
     out.counters["lm_rejected"] = double(result.lm_rejected);
     out.counters["tolerance_met"] = result.tolerance_met ? 1 : 0;
     out.details = {{"trajectory", result.model.extra.at("trajectory")},
-                   {"encoder", result.model.extra.at("encoder")}};
+                   {"encoder", result.model.extra.at("encoder")},
+                   {"stop_reason", result.stop_reason}};
     return out;
   }
 
@@ -78,11 +83,11 @@ class Encoder : public Variant {
 
 }  // namespace
 
-FCV_REGISTER_VARIANT(rbf_input, "rbf", "input",
+FCV_REGISTER_VARIANT_FOR_MODES(rbf_input, "rbf", "input",
                      "\"mode\": \"encode\" only: the data set's own values at its points (the reference of encoding cases)", false,
-                     [] { return std::make_unique<InputField>(); });
-FCV_REGISTER_VARIANT(rbf_encoder, "rbf", "encoder",
+                     kRbfEncodeModes, [] { return std::make_unique<InputField>(); });
+FCV_REGISTER_VARIANT_FOR_MODES(rbf_encoder, "rbf", "encoder",
                      "\"mode\": \"encode\" only: the encoder of reference/rbf/encoder.h; time = encoding, error = model vs input",
-                     false, [] { return std::make_unique<Encoder>(); });
+                     false, kRbfEncodeModes, [] { return std::make_unique<Encoder>(); });
 
 }  // namespace fcv::rbf

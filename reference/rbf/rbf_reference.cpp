@@ -51,8 +51,8 @@ class RbfReference : public Variant {
 
 }  // namespace
 
-FCV_REGISTER_VARIANT(rbf_reference, "rbf", "reference",
+FCV_REGISTER_VARIANT_FOR_MODES(rbf_reference, "rbf", "reference",
                      "full RBF sum in double at every slice, plane or isosurface fragment; analytic gradient", false,
-                     [] { return std::make_unique<RbfReference>(); });
+                     kRbfRenderModes, [] { return std::make_unique<RbfReference>(); });
 
 }  // namespace fcv::rbf

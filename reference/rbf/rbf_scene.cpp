@@ -58,7 +58,8 @@ RbfScene parse_rbf_scene(const Scene& scene, const Model& model) {
   const JsonFields f = scene.fields();
   f.warn_unknown({"technique", "dataset", "labels", "camera", "image", "budget", "model", "tolerance", "max_rbfs",
                   "criterion", "max_error", "centres", "basis", "seed", "max_width", "reference", "attribute", "mode", "slices", "table", "scale_bias", "opacity_slices", "plane", "isovalue",
-                  "iso_color", "octree", "description"});
+                  "iso_color", "octree", "description", "allow_fallback"});
+  (void)f.boolean("allow_fallback", false);  // read by the harness (a fallback within budget); must be a boolean
   RbfScene s;
   if (f.string("mode", std::string("slices")) == "encode")
     f.fail("mode", "\"encode\" scenes measure the encoder: render them with the variants \"input\" and \"encoder\"");

@@ -18,6 +18,11 @@
 
 namespace fcv::rbf {
 
+// The rbf modes that render the model (TechniqueInfo of reference/rbf/technique.cpp); "encode"
+// measures the encoder instead. Variants register for one group or the other.
+inline const std::vector<std::string> kRbfRenderModes = {"slices", "plane", "iso"};
+inline const std::vector<std::string> kRbfEncodeModes = {"encode"};
+
 enum class RenderMode { Slices, Plane, Iso };
 const char* to_string(RenderMode m);  // "slices", "plane", "iso"
 

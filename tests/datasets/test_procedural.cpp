@@ -49,7 +49,9 @@ TEST(ProceduralEntries, EveryGeneratorIsListedWithDefaults) {
 
 TEST(ProceduralEntries, KindMatchesGeneratedData) {
   for (const auto& e : procedural_entries()) {
-    const Dataset d = make_procedural(e.name, {{"size", "8"}}, "test");
+    // small instances: volumes by their side, the table by its rows
+    const ProceduralParams small = e.kind == std::string("table") ? ProceduralParams{{"rows", "8"}} : ProceduralParams{{"size", "8"}};
+    const Dataset d = make_procedural(e.name, small, "test");
     EXPECT_EQ(std::string(d.kind()), e.kind) << e.name;
     EXPECT_EQ(d.format, "procedural");
   }

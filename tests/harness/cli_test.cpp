@@ -22,16 +22,15 @@ TEST(Cli, RunQuickWritesAValidResultFile) {
   const auto dir = fresh_dir("cli_run_quick");
   const auto r = run_fcv("run quick --repeat 1 --out '" + (dir / "quick.json").string() + "' --images '" +
                          (dir / "images").string() + "'");
-  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.output;
+  // The quick suite is within its budgets: exit 0, and every record says so.
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("fcv run: [1/"), std::string::npos) << r.output;
   const auto results = read_json(dir / "quick.json");
   const auto problems = results_problems(results);
   EXPECT_TRUE(problems.empty()) << problems.front();
   EXPECT_EQ(results["suite"], "quick");
   ASSERT_GE(results["records"].size(), 4u);
-  bool any_over = false;
-  for (const auto& rec : results["records"]) any_over |= !rec["within_budget"].get<bool>();
-  EXPECT_EQ(r.exit_code, any_over ? 1 : 0) << r.output;
+  for (const auto& rec : results["records"]) EXPECT_TRUE(rec["within_budget"].get<bool>()) << rec.dump();
   EXPECT_TRUE(std::filesystem::is_regular_file(dir / "images" / "neghip-dvr-64" / "reference.png"));
 }
 

@@ -7,7 +7,7 @@
 namespace fcv::test {
 namespace {
 
-const std::filesystem::path kFixtures = std::filesystem::path(__FILE__).parent_path() / "fixtures";
+const std::filesystem::path kFixtures = std::filesystem::path(FCV_SOURCE_ROOT) / "tests" / "harness" / "fixtures";
 
 bool is_png(const std::filesystem::path& f) {
   const std::string s = read_text(f);

@@ -74,15 +74,35 @@ TEST(SuiteCompose, ThreadCountsExpandIntoNamedCases) {
 
 TEST(SuiteCompose, SweepBudgetsPerPoint) {
   const nlohmann::json c = {{"name", "noise"}, {"scene", test_scene()}, {"reference", "test-reference"}, {"variants", {"test-noisy"}},
-                            {"sweep", {{"field", "test_noise"}, {"values", {0.01, 0.1}}}}, {"budget", nlohmann::json::object()},
-                            {"budget_from_sweep", {{"max_abs_max", 1.5}}}};
+                            {"sweep", {{"field", "test_noise"}, {"values", {0.01, 0.1}},
+                                       {"budgets", {{{"max_abs_max", 0.015}}, {{"max_abs_max", 0.15}}}}}},
+                            {"budget", {{"psnr_db_min", 30}}}};
   const Suite s = parse_suite({{"cases", {c}}}, "s.json");
   ASSERT_EQ(s.cases.size(), 2u);
   EXPECT_DOUBLE_EQ(s.cases[0].budget["max_abs_max"].get<double>(), 0.015);
   EXPECT_DOUBLE_EQ(s.cases[1].budget["max_abs_max"].get<double>(), 0.15);
+  EXPECT_FALSE(s.cases[1].budget.contains("psnr_db_min"));  // a point's budget replaces the case's
   nlohmann::json bad = c;
-  bad["budget_from_sweep"] = {{"loudness_max", 1}};
+  bad["sweep"]["budgets"] = {{{"loudness_max", 1}}, {{"max_abs_max", 1}}};
   EXPECT_THROW(parse_suite({{"cases", {bad}}}, "s.json"), InputError);
+  bad["sweep"]["budgets"] = {{{"max_abs_max", 1}}};  // one budget for two values
+  EXPECT_THROW(parse_suite({{"cases", {bad}}}, "s.json"), InputError);
+}
+
+TEST(SuiteCompose, SweepsSetArrayElementsMorePathsAndFormattedStrings) {
+  nlohmann::json c = {{"name", "size"}, {"scene", test_scene()}, {"reference", "test-reference"}, {"variants", {"test-exact"}},
+                      {"budget", {{"psnr_db_min", 30}}},
+                      {"sweep", {{"field", "image.0"}, {"also", {"image.1"}}, {"values", {20, 40}}, {"kind", "growth"}}}};
+  Suite s = parse_suite({{"cases", {c}}}, "s.json");
+  ASSERT_EQ(s.cases.size(), 2u);
+  EXPECT_EQ(s.cases[1].scene.width, 40);
+  EXPECT_EQ(s.cases[1].scene.height, 40);
+  EXPECT_EQ(s.cases[1].sweep->kind, "growth");
+  c["sweep"] = {{"field", "dataset"}, {"format", "gaussian-blob:size={}"}, {"values", {8, 16}}};
+  s = parse_suite({{"cases", {c}}}, "s.json");
+  EXPECT_EQ(s.cases[1].scene.dataset.name, "gaussian-blob:size=16");
+  c["sweep"] = {{"field", "image.2"}, {"values", {8}}};  // [w, h] has no element 2
+  EXPECT_THROW(parse_suite({{"cases", {c}}}, "s.json"), InputError);
 }
 
 TEST(SuiteCompose, IncludesCasesOfAnotherSuiteByName) {

@@ -104,11 +104,18 @@ TEST(RbfWidthFit, FailureIsReportedNotKept) {
     offsets.emplace_back(i, 0, 0);
     residual.push_back(1.0 - 0.001 * i * i);
   }
+  // w e^(−i²/2σ²) + c ≈ (w + c) − (w / 2σ²) i² + (w / 8σ⁴) i⁴: the quartic term vanishes only as
+  // σ → ∞ (σ ≈ 22 already fits to 1e-6), so LM leaves [0.5, 3] and is rejected; the kept width is
+  // the scan's best, which for data that want a wider RBF is the cap itself.
   const WidthFit wide = fit_width(Basis::Gaussian, offsets, residual, 1.0, 0.5, 3.0);
-  EXPECT_TRUE(wide.accepted || !wide.failure.empty());
-  EXPECT_LE(wide.width, 3.0);
-  EXPECT_GE(wide.width, 0.5);
-  EXPECT_TRUE(std::isfinite(wide.width));
+  EXPECT_FALSE(wide.accepted);
+  EXPECT_THAT(wide.failure, HasSubstr("outside [0.5"));
+  EXPECT_EQ(wide.width, 3.0);
+  EXPECT_LE(wide.sse_final, wide.sse_initial);
+  // Negative control: the same data with room for the width LM wants is accepted, wider than the cap.
+  const WidthFit roomy = fit_width(Basis::Gaussian, offsets, residual, 1.0, 0.5, 1000.0);
+  EXPECT_TRUE(roomy.accepted) << roomy.failure;
+  EXPECT_GT(roomy.width, 3.0);
 }
 
 TEST(RbfEncoder, ToleranceHoldsWhenRecomputedFromTheSavedModel) {

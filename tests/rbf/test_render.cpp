@@ -1,7 +1,11 @@
 // The rbf renderers: compositing order, and the octree variants against the reference.
+#include "accelerated/rbf/octree.h"
 #include "core/registry.h"
 #include "core/scene.h"
 #include "reference/rbf/rbf_model.h"
+#include "reference/rbf/rbf_scene.h"
+#include "tests/rbf/float_bound.h"
+#include "tests/rbf/opencl_platforms.h"
 
 #include <gtest/gtest.h>
 
@@ -106,23 +110,27 @@ TEST(RbfRender, IsosurfaceIsLitFromTheGradient) {
   EXPECT_EQ(out.image.rgba(0, 0)[3], 0.0f);
 }
 
-#if FCV_RBF_OPENCL
-TEST(RbfRender, OpenClAgreesWithTheCpuOctree) {
-  for (const std::string variant : {"octree-opencl", "octree-opencl-half"}) {
-    for (const std::string mode : {"slices", "plane", "iso"}) {
-      const Scene scene = two_blob_scene(30, mode);
-      auto v = VariantRegistry::find("rbf", variant).create();
-      v->prepare(scene, RenderSettings{2});
-      const RenderOutput cl = v->render();
-      if (cl.counters.count("opencl_fallback")) GTEST_SKIP() << "no OpenCL platform";
-      const RenderOutput cpu = render(scene, "octree-cpu");
-      ASSERT_EQ(cl.field.size(), cpu.field.size());
-      const double tolerance = variant == "octree-opencl" ? 1e-5 : 2e-2;  // float rounding; half: 11-bit mantissa
-      for (std::size_t i = 0; i < cl.field.size(); ++i) ASSERT_NEAR(cl.field[i], cpu.field[i], tolerance) << variant << " " << mode << " " << i;
+// Every mode (slices, plane, iso) through the OpenCL kernels and the CPU batches, fragment by
+// fragment against the octree's double sum within the rounding bound of float_bound.h (before: CL
+// within 1e-5 and half within 2e-2 of the CPU, on a range of 2, and skipped on any fallback).
+TEST(RbfRender, OpenClAndCpuMatchTheOctreeSumInEveryMode) {
+  const bool kernels_run = test::opencl_platforms() > 0;  // 0 in a build without OpenCL
+  for (const std::string mode : {"slices", "plane", "iso"}) {
+    const Scene scene = two_blob_scene(30, mode);
+    const LoadedRbfScene loaded = load_rbf_scene(scene, 2);
+    const Octree octree(*loaded.model, loaded.rbf.octree);
+    const std::vector<Eigen::Vector3d> where = test::fragment_positions(*loaded.frame);
+    for (const std::string variant : {"octree-cpu", "octree-opencl", "octree-opencl-half"}) {
+      const RenderOutput out = render(scene, variant);
+      if (variant != "octree-cpu") {
+        EXPECT_EQ(out.fallback.empty(), kernels_run) << variant << ": " << out.fallback;
+      }
+      const bool half = variant == "octree-opencl-half" && kernels_run;
+      const test::FragmentCheck c = test::check_fragments(out.field, octree, where, half ? test::kHalfStorage : test::kFloatStorage);
+      EXPECT_LE(c.worst_ratio, 1.0) << variant << " " << mode << ": " << c.describe();
     }
   }
 }
-#endif
 
 }  // namespace
 }  // namespace fcv::rbf

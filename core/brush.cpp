@@ -1,0 +1,386 @@
+// The brush language and its evaluator (core/brush.h; TECHNIQUES.md §3, §4).
+#include "core/brush.h"
+
+#include "core/error.h"
+#include "core/parallel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+
+namespace fcv {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string format_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+std::string column_names(const Table& t) {
+  std::string s;
+  for (const auto& c : t.columns) s += (s.empty() ? "" : ", ") + c.name;
+  return s;
+}
+
+// The numeric column `name`; InputError naming `f`'s file and `key` when unknown or text.
+std::size_t numeric_column(const Table& t, const std::string& name, const JsonFields& f, const std::string& key) {
+  for (std::size_t i = 0; i < t.columns.size(); ++i) {
+    if (t.columns[i].name != name) continue;
+    if (!t.columns[i].numeric) f.fail(key, "column '" + name + "' is a text column; a numeric axis or brush needs a numeric one");
+    return i;
+  }
+  f.fail(key, "unknown column '" + name + "' (columns: " + column_names(t) + ")");
+}
+
+// Finite min and max of a column (NaN, NaN when it has no finite value).
+std::array<double, 2> finite_range(const Column& c) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double v : c.values)
+    if (std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  if (lo > hi) return {0.0, 0.0};  // no finite value: a constant (empty) axis
+  return {lo, hi};
+}
+
+}  // namespace
+
+double AxisMapping::normalized(double v) const {
+  const double t = hi > lo ? (v - lo) / (hi - lo) : (std::isnan(v) ? v : 0.5);
+  const double tf = flip ? 1.0 - t : t;
+  return 0.5 + (tf - 0.5) * scale + pan;
+}
+
+int AxisView::gap_between(std::size_t a, std::size_t b) const {
+  for (std::size_t i = 0; i + 1 < axes.size(); ++i)
+    if ((axes[i].column == a && axes[i + 1].column == b) || (axes[i].column == b && axes[i + 1].column == a)) return int(i);
+  return -1;
+}
+
+AxisView default_axis_view(const Table& table) {
+  AxisView v;
+  for (std::size_t i = 0; i < table.columns.size(); ++i) {
+    if (!table.columns[i].numeric) continue;
+    AxisMapping m;
+    m.column = i;
+    m.name = table.columns[i].name;
+    const auto r = finite_range(table.columns[i]);
+    m.lo = r[0];
+    m.hi = r[1];
+    v.axes.push_back(m);
+  }
+  return v;
+}
+
+AxisView parse_axis_view(const JsonFields& scene, const Table& table) {
+  AxisView view;
+  std::vector<bool> own_range;
+  if (!scene.has("axes")) {
+    view = default_axis_view(table);
+    own_range.assign(view.axes.size(), false);
+  } else {
+    const auto& list = scene.json().at("axes");
+    if (!list.is_array()) scene.fail("axes", "expected an array of column names or {\"column\": ...} objects");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = "axes[" + std::to_string(i) + "]";
+      AxisMapping m;
+      bool has_range = false;
+      if (list[i].is_string()) {
+        m.name = list[i].get<std::string>();
+        m.column = numeric_column(table, m.name, scene, key);
+      } else if (list[i].is_object()) {
+        const JsonFields a(list[i], scene.file(), scene.field(key));
+        a.warn_unknown({"column", "flip", "scale", "pan", "range"});
+        m.name = a.string("column");
+        m.column = numeric_column(table, m.name, a, "column");
+        m.flip = a.boolean("flip", false);
+        m.scale = a.number("scale", 1.0);
+        if (m.scale <= 0) a.fail("scale", "expected a number > 0 (use \"flip\" to reverse an axis)");
+        m.pan = a.number("pan", 0.0);
+        if (a.has("range")) {
+          const auto r = a.numbers("range", 2);
+          if (!(r[0] < r[1])) a.fail("range", "expected [lo, hi] with lo < hi");
+          m.lo = r[0];
+          m.hi = r[1];
+          has_range = true;
+        }
+      } else {
+        scene.fail(key, "expected a column name or {\"column\": ...}");
+      }
+      view.axes.push_back(m);
+      own_range.push_back(has_range);
+    }
+  }
+  if (view.axes.size() < 2)
+    scene.fail("axes", "expected at least 2 numeric axes, got " + std::to_string(view.axes.size()) + " (columns: " + column_names(table) + ")");
+  const std::string mode = scene.choice("mapping", {"minmax", "common-zero", "common-range"}, "minmax");
+  view.mode = mode == "minmax" ? AxisRangeMode::MinMax : mode == "common-zero" ? AxisRangeMode::CommonZero : AxisRangeMode::CommonRange;
+
+  std::vector<std::array<double, 2>> ranges;
+  for (const auto& a : view.axes) ranges.push_back(finite_range(table.columns[a.column]));
+  double common_lo = ranges[0][0], common_hi = ranges[0][1], h = 0;
+  for (const auto& r : ranges) {
+    common_lo = std::min(common_lo, r[0]);
+    common_hi = std::max(common_hi, r[1]);
+    const double neg = std::max(0.0, -r[0]), pos = std::max(0.0, r[1]);
+    if (neg + pos > 0) h = std::max(h, neg / (neg + pos));
+  }
+  for (std::size_t i = 0; i < view.axes.size(); ++i) {
+    if (own_range[i]) continue;
+    AxisMapping& a = view.axes[i];
+    if (view.mode == AxisRangeMode::MinMax) {
+      a.lo = ranges[i][0];
+      a.hi = ranges[i][1];
+    } else if (view.mode == AxisRangeMode::CommonRange) {
+      a.lo = common_lo;
+      a.hi = common_hi;
+    } else {
+      const double neg = std::max(0.0, -ranges[i][0]), pos = std::max(0.0, ranges[i][1]);
+      double s = 0;
+      if (h > 0) s = std::max(s, neg / h);
+      if (h < 1) s = std::max(s, pos / (1 - h));
+      a.lo = -h * s;
+      a.hi = (1 - h) * s;
+    }
+  }
+  return view;
+}
+
+// ---- brushes
+
+int BrushSet::find(const std::string& name) const {
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (nodes[i].name == name) return int(i);
+  return -1;
+}
+
+namespace {
+
+struct BrushParser {
+  const std::string& file;
+  const Table& table;
+  const AxisView& view;
+  const nlohmann::json& list;
+  BrushSet out;
+  std::map<std::string, std::size_t> entry_of_name;  // explicit names -> list index
+  std::vector<int> built;                            // list index -> node (-1 not yet)
+  std::vector<bool> visiting;
+
+  int build_entry(std::size_t i) {
+    const JsonFields f(list[i], file, "brushes[" + std::to_string(i) + "]");
+    if (built[i] >= 0) return built[i];
+    if (visiting[i]) f.fail("of", "cyclic composite: brush '" + list[i].value("name", std::string("?")) + "' contains itself");
+    visiting[i] = true;
+    const int n = build(f);
+    visiting[i] = false;
+    built[i] = n;
+    return n;
+  }
+
+  int add(BrushNode n) {
+    out.nodes.push_back(std::move(n));
+    return int(out.nodes.size() - 1);
+  }
+
+  int build(const JsonFields& f) {
+    if (!f.json().is_object()) throw InputError(file + ": " + f.path() + ": expected a brush object");
+    f.warn_unknown({"name", "type", "axis", "range", "axes", "angles", "smooth", "of", "norm"});
+    const std::string type = f.choice("type", {"range", "angular", "and", "or", "not"});
+    BrushNode n;
+    if (type == "range" || type == "angular") {
+      const double smooth = f.number("smooth", 0.0);
+      if (smooth < 0) f.fail("smooth", "expected a widening percentage >= 0, got " + format_number(smooth));
+      const std::string suffix = smooth > 0 ? " ~" + format_number(smooth) + "%" : "";
+      if (type == "range") {
+        n.kind = BrushKind::Range;
+        const std::string axis = f.string("axis");
+        n.column = numeric_column(table, axis, f, "axis");
+        const auto r = f.numbers("range", 2);
+        if (!(r[0] <= r[1])) f.fail("range", "expected [lo, hi] with lo <= hi");
+        n.lo = r[0];
+        n.hi = r[1];
+        n.name = axis + " in [" + format_number(r[0]) + ", " + format_number(r[1]) + "]" + suffix;
+      } else {
+        n.kind = BrushKind::Angular;
+        if (!f.has("axes") || !f.json().at("axes").is_array() || f.json().at("axes").size() != 2 || !f.json().at("axes")[0].is_string() ||
+            !f.json().at("axes")[1].is_string())
+          f.fail("axes", "expected two column names [A, B]");
+        const std::string a = f.json().at("axes")[0].get<std::string>(), b = f.json().at("axes")[1].get<std::string>();
+        const std::size_t ca = numeric_column(table, a, f, "axes"), cb = numeric_column(table, b, f, "axes");
+        n.gap = view.gap_between(ca, cb);
+        if (n.gap < 0) {
+          std::string order;
+          for (const auto& ax : view.axes) order += (order.empty() ? "" : ", ") + ax.name;
+          f.fail("axes", "an angular brush needs two adjacent axes; '" + a + "' and '" + b + "' are not adjacent in the view (axes: " + order + ")");
+        }
+        const auto t = f.numbers("angles", 2);
+        if (!(t[0] > -90 && t[1] < 90 && t[0] <= t[1])) f.fail("angles", "expected [t0, t1] degrees with -90 < t0 <= t1 < 90");
+        n.lo = t[0];
+        n.hi = t[1];
+        n.name = "angle(" + view.axes[std::size_t(n.gap)].name + ", " + view.axes[std::size_t(n.gap) + 1].name + ") in [" + format_number(t[0]) +
+                 ", " + format_number(t[1]) + "]" + suffix;
+      }
+      n.falloff = smooth / 100.0 * (n.hi - n.lo);
+    } else {
+      n.kind = type == "and" ? BrushKind::And : type == "or" ? BrushKind::Or : BrushKind::Not;
+      if (type != "not") n.norm = f.choice("norm", {"minmax", "lukasiewicz"}, "minmax") == "minmax" ? FuzzyNorm::MinMax : FuzzyNorm::Lukasiewicz;
+      if (!f.has("of") || !f.json().at("of").is_array()) f.fail("of", "expected an array of brush names or brush objects");
+      const auto& of = f.json().at("of");
+      if (of.empty()) f.fail("of", "empty composite: expected at least one brush");
+      if (type == "not" && of.size() != 1) f.fail("of", "expected exactly one brush to negate, got " + std::to_string(of.size()));
+      for (std::size_t k = 0; k < of.size(); ++k) {
+        const std::string key = "of[" + std::to_string(k) + "]";
+        if (of[k].is_string()) {
+          const std::string ref = of[k].get<std::string>();
+          auto it = entry_of_name.find(ref);
+          if (it == entry_of_name.end()) f.fail(key, "unknown brush '" + ref + "' (a composite names brushes of the list by their \"name\")");
+          n.children.push_back(build_entry(it->second));
+        } else if (of[k].is_object()) {
+          n.children.push_back(build(JsonFields(of[k], file, f.field(key))));
+        } else {
+          f.fail(key, "expected a brush name or a brush object");
+        }
+      }
+      if (n.kind == BrushKind::Not) {
+        n.name = "NOT " + out.node(n.children[0]).name;
+      } else {
+        const std::string op = std::string(n.kind == BrushKind::And ? " AND" : " OR") + (n.norm == FuzzyNorm::Lukasiewicz ? "_L " : " ");
+        n.name = "(";
+        for (std::size_t k = 0; k < n.children.size(); ++k) n.name += (k ? op : "") + out.node(n.children[k]).name;
+        n.name += ")";
+      }
+    }
+    if (f.has("name")) {
+      n.name = f.string("name");
+      if (n.name.empty()) f.fail("name", "expected a non-empty name");
+    }
+    return add(std::move(n));
+  }
+};
+
+}  // namespace
+
+BrushSet parse_brushes(const nlohmann::json& doc, const std::string& file, const Table& table, const AxisView& view, const std::string& doi) {
+  const JsonFields top(doc, file);
+  if (!doc.is_object() || !doc.contains("brushes") || !doc.at("brushes").is_array())
+    throw InputError(file + ": brushes: expected {\"brushes\": [brush, ...]}");
+  const auto& list = doc.at("brushes");
+  if (list.empty()) top.fail("brushes", "expected at least one brush");
+  BrushParser p{file, table, view, list, {}, {}, std::vector<int>(list.size(), -1), std::vector<bool>(list.size(), false)};
+  p.out.file = file;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].is_object()) top.fail("brushes[" + std::to_string(i) + "]", "expected a brush object");
+    if (list[i].contains("name") && list[i]["name"].is_string()) {
+      const std::string name = list[i]["name"].get<std::string>();
+      if (!p.entry_of_name.emplace(name, i).second)
+        top.fail("brushes[" + std::to_string(i) + "].name", "brush name '" + name + "' given twice");
+    }
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) p.out.named.push_back(p.build_entry(i));
+  const std::string wanted = doi.empty() ? top.string("doi", "") : doi;
+  if (wanted.empty()) {
+    p.out.result = p.out.named.back();
+  } else {
+    for (int n : p.out.named)
+      if (p.out.node(n).name == wanted) p.out.result = n;
+    if (p.out.result < 0) {
+      std::string names;
+      for (int n : p.out.named) names += (names.empty() ? "" : ", ") + std::string("'") + p.out.node(n).name + "'";
+      top.fail("doi", "no brush named '" + wanted + "' (brushes: " + names + ")");
+    }
+  }
+  return p.out;
+}
+
+BrushSet load_brushes(const std::filesystem::path& path, const Table& table, const AxisView& view, const std::string& doi) {
+  return parse_brushes(read_json_file(path), path.string(), table, view, doi);
+}
+
+// ---- evaluation
+
+double segment_angle_deg(double y_left, double y_right) { return std::atan(y_right - y_left) * (180.0 / kPi); }
+
+namespace {
+
+// The DOI of a leaf brush for one row (TECHNIQUES.md §4: smooth range and angular brushes).
+inline double leaf_doi(const BrushNode& n, const Table& table, const AxisView& view, std::size_t row) {
+  double x;
+  if (n.kind == BrushKind::Range) {
+    x = table.columns[n.column].values[row];
+  } else {
+    const AxisMapping& l = view.axes[std::size_t(n.gap)];
+    const AxisMapping& r = view.axes[std::size_t(n.gap) + 1];
+    x = segment_angle_deg(l.normalized(table.columns[l.column].values[row]), r.normalized(table.columns[r.column].values[row]));
+  }
+  return std::isnan(x) ? 0.0 : smooth_range_brush(x, n.lo, n.hi, n.falloff);
+}
+
+// Combines children's DOIs left to right with the node's operator (core/doi.h).
+inline double combine(const BrushNode& n, double acc, double next) {
+  return n.kind == BrushKind::And ? fuzzy_and(acc, next, n.norm) : fuzzy_or(acc, next, n.norm);
+}
+
+}  // namespace
+
+double brush_doi_of_row(const BrushSet& b, int node, const Table& table, const AxisView& view, std::size_t row) {
+  const BrushNode& n = b.node(node);
+  switch (n.kind) {
+    case BrushKind::Range:
+    case BrushKind::Angular:
+      return leaf_doi(n, table, view, row);
+    case BrushKind::Not:
+      return fuzzy_not(brush_doi_of_row(b, n.children[0], table, view, row));
+    default: {
+      double acc = brush_doi_of_row(b, n.children[0], table, view, row);
+      for (std::size_t k = 1; k < n.children.size(); ++k) acc = combine(n, acc, brush_doi_of_row(b, n.children[k], table, view, row));
+      return acc;
+    }
+  }
+}
+
+std::vector<double> brush_doi(const BrushSet& b, const Table& table, const AxisView& view, int threads, int node) {
+  if (node < 0) node = b.result;
+  const std::size_t rows = table.rows();
+  std::vector<double> out(rows);
+  // The nodes the result depends on, in the set's topological order (children first).
+  std::vector<bool> needed(b.nodes.size(), false);
+  needed[std::size_t(node)] = true;
+  for (int i = node; i >= 0; --i)
+    if (needed[std::size_t(i)])
+      for (int c : b.node(i).children) needed[std::size_t(c)] = true;
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t blocks = (rows + kBlock - 1) / kBlock;
+  parallel_for(0, blocks, threads, [&](std::size_t blk) {
+    const std::size_t r0 = blk * kBlock, count = std::min(kBlock, rows - r0);
+    std::vector<std::vector<double>> value(std::size_t(node) + 1);
+    for (int i = 0; i <= node; ++i) {
+      if (!needed[std::size_t(i)]) continue;
+      const BrushNode& n = b.node(i);
+      std::vector<double>& v = value[std::size_t(i)];
+      v.resize(count);
+      if (n.kind == BrushKind::Range || n.kind == BrushKind::Angular) {
+        for (std::size_t k = 0; k < count; ++k) v[k] = leaf_doi(n, table, view, r0 + k);
+      } else if (n.kind == BrushKind::Not) {
+        const auto& c = value[std::size_t(n.children[0])];
+        for (std::size_t k = 0; k < count; ++k) v[k] = fuzzy_not(c[k]);
+      } else {
+        v = value[std::size_t(n.children[0])];
+        for (std::size_t c = 1; c < n.children.size(); ++c) {
+          const auto& w = value[std::size_t(n.children[c])];
+          for (std::size_t k = 0; k < count; ++k) v[k] = combine(n, v[k], w[k]);
+        }
+      }
+    }
+    std::copy(value[std::size_t(node)].begin(), value[std::size_t(node)].end(), out.begin() + std::ptrdiff_t(r0));
+  });
+  return out;
+}
+
+}  // namespace fcv
