@@ -5,8 +5,8 @@
 #
 #   bash scripts/paper.sh [SUITE] [--no-images]
 #
-# Results must come from committed code: with uncommitted changes to tracked files (outside the
-# report being replaced) it refuses, unless FCV_ALLOW_DIRTY=1, and then the report says at its top
+# Results must come from committed code: with uncommitted changes to tracked files (outside
+# reports/) it refuses, unless FCV_ALLOW_DIRTY=1, and then the report says at its top
 # that its results come from uncommitted code. The run is written into a temporary folder beside
 # reports/<suite>/ that replaces it only once the run and the report are complete: a failed or
 # interrupted run leaves the old report as it was.
@@ -25,7 +25,8 @@ done
 out=reports/$suite
 
 if command -v git >/dev/null 2>&1 && git rev-parse --git-dir >/dev/null 2>&1; then
-  changes=$(git status --porcelain --untracked-files=no -- . ":(exclude)$out")
+  # reports/ holds generated reports, which do not change results (bench/runner/machine.cpp ignores it too)
+  changes=$(git status --porcelain --untracked-files=no -- . ":(exclude)reports")
   if [ -n "$changes" ]; then
     if [ "${FCV_ALLOW_DIRTY:-0}" != 1 ]; then
       echo "paper.sh: the checkout has uncommitted changes, so no commit would reproduce the results:" >&2
