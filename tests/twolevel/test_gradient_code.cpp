@@ -40,16 +40,22 @@ TEST(GradientCode, EveryBitCountQuantizesWithinHalfAStep) {
     const double bound = code.step_radians() / std::sqrt(2.0) + 1e-9;
     double worst = 0;
     std::set<std::uint16_t> used;
-    for (int n = 0; n < 200000; ++n) {
+    int one_sided = 0;  // -g in another cell than 3g
+    const int samples = 200000;
+    for (int n = 0; n < samples; ++n) {
       const Eigen::Vector3f g(gauss(rng), gauss(rng), gauss(rng));
       const std::uint16_t c = code.encode(g * 3.0f);
       ASSERT_LT(c, code.zero());
-      EXPECT_EQ(code.encode(-g), c);  // two-sided
+      one_sided += code.encode(-g) != c;
       const double e = line_angle(g.cast<double>(), code.decode(c));
       ASSERT_LE(e, bound) << bits << " bits, code " << c;
       worst = std::max(worst, e);
       used.insert(c);
     }
+    // Two-sided: g and -g share a cell, except where float rounding puts a direction that lies on
+    // a cell boundary on the other side (it depends on the compiler's FMA contraction: seen at
+    // -O1, not at -O3 -march=native). A one-sided code would differ for about every sample.
+    EXPECT_LT(one_sided, samples / 1000) << bits << " bits: " << one_sided << " of " << samples << " directions not two-sided";
     EXPECT_GT(worst, 0.6 * bound) << bits;
     if (bits <= 10) {
       EXPECT_EQ(used.size(), std::size_t(code.zero())) << bits;  // every cell is reached
