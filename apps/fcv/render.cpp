@@ -3,6 +3,7 @@
 // so that --metrics writes a record shaped exactly like a result-file record.
 #include "apps/fcv/command.h"
 #include "bench/runner/case_runner.h"
+#include "bench/runner/output_kinds.h"
 #include "core/error.h"
 #include "core/files.h"
 #include "datasets/readers.h"
@@ -50,9 +51,7 @@ std::string kind_of_output_file(const std::string& file) {
 
 void check_output_present(const RenderOutput& out, const std::string& file, const std::string& variant) {
   const std::string kind = kind_of_output_file(file);
-  const bool present = kind == "image" ? !out.image.pixels.empty() : kind == "rows" ? !out.rows.empty()
-                       : kind == "polylines" ? !out.polylines.empty() : !out.boxes.empty();
-  if (!present) fail_input(file, "--out: variant '" + variant + "' produced no " + kind + " output");
+  if (!find_output_kind(kind)->present(out)) fail_input(file, "--out: variant '" + variant + "' produced no " + kind + " output");
 }
 
 void write_output(const RenderOutput& out, const std::string& file) {

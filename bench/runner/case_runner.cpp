@@ -144,7 +144,7 @@ CaseResult run_case(const Case& c, const CaseRunSettings& settings) {
     m.time = time_stats(s.samples);
     m.warmup_ms = s.warmup_ms;
     m.error = errors[i];
-    m.nonfinite = nonfinite_values(s.first);
+    m.nonfinite = errors[i] ? errors[i]->nonfinite : nonfinite_values(s.first);  // compare_outputs counted them already
     guarded(s, [&] { m.model_bytes = s.variant->model_bytes(); });
     m.counters = s.first.counters;
     m.details = s.first.details;

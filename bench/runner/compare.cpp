@@ -1,5 +1,7 @@
 #include "bench/runner/compare.h"
 
+#include "bench/runner/output_kinds.h"
+
 #include "core/error.h"
 
 #include <algorithm>
@@ -210,7 +212,10 @@ std::optional<ErrorMetric> primary_error_metric(const json& base, const json& no
   }
   // Files written before records described their metrics.
   auto has = [](const json& e, const char* k) { return e.contains(k); };
-  if (has(be, "psnr_db") && has(ne, "psnr_db")) return ErrorMetric{"psnr_db", "dB", true, true, 100.0};
+  if (has(be, "psnr_db") && has(ne, "psnr_db")) {
+    const MetricInfo& psnr = find_output_kind("image")->metrics.front();  // bench/runner/output_kinds.h
+    return ErrorMetric{psnr.name, psnr.unit, psnr.higher_is_better, psnr.db_scale, psnr.cap};
+  }
   if (has(be, "rms_rel") && has(ne, "rms_rel")) return ErrorMetric{"rms_rel", "", false, false, std::nullopt};
   return std::nullopt;
 }

@@ -29,7 +29,7 @@ void ErrorResult::write_to(nlohmann::json& record) const {
   nlohmann::json e = nlohmann::json::object();
   for (auto it = values.begin(); it != values.end(); ++it)
     e[it.key()] = it.value().is_number_float() && !std::isfinite(it.value().get<double>()) ? nlohmann::json() : it.value();
-  if (nonfinite.count) e["nonfinite"] = {{"count", nonfinite.count}, {"first", nonfinite.first}};
+  if (nonfinite.count) e["nonfinite"] = nonfinite.to_json();
   record["error"] = e;
   if (!kind) return;
   record["output"] = kind->name;
@@ -80,8 +80,7 @@ std::vector<std::string> budget_violations(const nlohmann::json& error, const nl
   std::vector<std::string> out;
   if (!error.is_object()) return out;
   if (error.contains("nonfinite") && error["nonfinite"].is_object())
-    out.push_back(std::to_string(error["nonfinite"].value("count", std::size_t(0))) + " non-finite output values (first: " +
-                  error["nonfinite"].value("first", std::string("?")) + ")");
+    out.push_back(nonfinite_violation(error["nonfinite"].value("count", std::size_t(0)), error["nonfinite"].value("first", std::string("?"))));
   for (auto it = budget.begin(); it != budget.end(); ++it) {
     const std::string& key = it.key();
     if (key.size() < 5 || !it.value().is_number()) continue;

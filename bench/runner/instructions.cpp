@@ -77,12 +77,6 @@ struct TempDir {
   }
 };
 
-std::filesystem::path this_executable() {
-  std::error_code ec;
-  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot find the fcv executable (/proc/self/exe)");
-  return p;
-}
 
 // The frame counted: the second, a steady frame (the first may fill caches, compile kernels).
 constexpr int kCountedFrame = 2;
@@ -101,7 +95,7 @@ double measure(const Scene& scene, const std::string& variant, int threads, cons
        {std::string("env"), std::string(kCountInstructionsEnv) + "=" + std::to_string(kCountedFrame),
         std::string("valgrind"), std::string("--tool=callgrind"), std::string("--instr-atstart=no"),
         "--callgrind-out-file=" + out.string(), "--log-file=" + log.string(),
-        (fcv.empty() ? this_executable() : fcv).string(), std::string("peer-render"), std::string("--technique"),
+        (fcv.empty() ? fcv_executable() : fcv.string()), std::string("peer-render"), std::string("--technique"),
         scene.technique, std::string("--variant"), variant, std::string("--scene-json"), scene_json.string(),
         std::string("--scene-file"), scene.file.string(), std::string("--threads"), std::to_string(threads)})
     argv.push_back(a);

@@ -233,6 +233,10 @@ std::vector<const OutputKind*> kinds_present(const RenderOutput& out) {
   return v;
 }
 
+std::string nonfinite_violation(std::size_t count, const std::string& first) {
+  return std::to_string(count) + " non-finite output values (first: " + first + ")";
+}
+
 NonFinite nonfinite_values(const RenderOutput& out) {
   NonFinite total;
   for (const auto* k : kinds_present(out)) add(total, k->nonfinite(out));

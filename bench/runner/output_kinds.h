@@ -37,7 +37,10 @@ struct MetricInfo {
 struct NonFinite {
   std::size_t count = 0;
   std::string first;
+  nlohmann::json to_json() const { return {{"count", count}, {"first", first}}; }
 };
+// The budget violation of `count` non-finite values ("2 non-finite output values (first: ...)").
+std::string nonfinite_violation(std::size_t count, const std::string& first);
 
 struct OutputKind {
   std::string name;

@@ -31,6 +31,15 @@ bool have_display() {
 
 std::vector<std::string> xvfb_prefix() { return {"xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"}; }
 
+// The fcv executable the child runs: this one, or $FCV_PEER_EXE (test programs that are not fcv).
+std::string fcv_executable() {
+  if (const char* exe = std::getenv("FCV_PEER_EXE"); exe && *exe) return exe;
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("peer: cannot find the fcv executable (/proc/self/exe)");
+  return p.string();
+}
+
 PeerProcess::PeerProcess(const std::vector<std::string>& argv) {
   int in_pipe[2], out_pipe[2];  // [0] read end, [1] write end
   if (pipe2(in_pipe, O_CLOEXEC) != 0) throw std::runtime_error("peer: pipe failed");
@@ -108,14 +117,6 @@ std::string temp_file(const std::string& stem, const std::string& ext) {
                                                      std::to_string(rng() % 1000000000ULL) + ext)).string();
 }
 
-// The fcv executable the child runs: this one, or $FCV_PEER_EXE (test programs that are not fcv).
-std::string self_executable() {
-  if (const char* exe = std::getenv("FCV_PEER_EXE"); exe && *exe) return exe;
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("peer: cannot find the fcv executable (/proc/self/exe)");
-  return p.string();
-}
 
 void say_once_running_under_xvfb() {
   static std::once_flag once;
@@ -146,7 +147,7 @@ void OutOfProcessVariant::prepare(const Scene& scene, const RenderSettings& sett
     say_once_running_under_xvfb();
     argv = xvfb_prefix();
   }
-  for (const std::string& a : {self_executable(), std::string("peer-render"), std::string("--technique"), technique_,
+  for (const std::string& a : {fcv_executable(), std::string("peer-render"), std::string("--technique"), technique_,
                                std::string("--variant"), name_, std::string("--scene-json"), scene_json_file_,
                                std::string("--scene-file"), scene.file.string(), std::string("--threads"),
                                std::to_string(settings.threads)})

@@ -25,6 +25,9 @@ namespace fcv {
 bool have_display();
 // The wrapper that gives a child an X server: {"xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"}.
 std::vector<std::string> xvfb_prefix();
+// The fcv executable a child process runs: $FCV_PEER_EXE when set (test programs that are not
+// fcv), else this program (/proc/self/exe).
+std::string fcv_executable();
 
 class PeerProcess {
  public:

@@ -54,8 +54,8 @@ nlohmann::json measured_record(const CaseContext& c, const Measurement& m) {
   if (m.error) m.error->write_to(r);
   std::vector<std::string> violations = budget_violations(r["error"], c.budget);
   if (!m.error && m.nonfinite.count) {  // the reference: no error object, its own values checked
-    r["nonfinite"] = {{"count", m.nonfinite.count}, {"first", m.nonfinite.first}};
-    violations.push_back(std::to_string(m.nonfinite.count) + " non-finite output values (first: " + m.nonfinite.first + ")");
+    r["nonfinite"] = m.nonfinite.to_json();
+    violations.push_back(nonfinite_violation(m.nonfinite.count, m.nonfinite.first));
   }
   if (!m.code_path.empty()) r["code_path"] = m.code_path;
   if (!m.fallback.empty()) {

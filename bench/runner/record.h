@@ -35,7 +35,7 @@ struct Measurement {
   TimeStats time;
   double warmup_ms = 0;                         // the first frame, not in `time`
   std::optional<ErrorResult> error;             // against the reference; none for the reference itself
-  NonFinite nonfinite;                          // in the variant's own output (the reference's too)
+  NonFinite nonfinite;                          // in the variant's own output (the error's count, or the reference's own)
   std::size_t model_bytes = 0;
   std::map<std::string, double> counters;
   nlohmann::json details;                       // RenderOutput::details; written only when not null

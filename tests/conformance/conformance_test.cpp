@@ -104,7 +104,9 @@ TEST_P(Conformance, MeetsItsTechniquesCases) {
       continue;
     }
     EXPECT_EQ(nonfinite_values(*one).count, 0u);
-    if (!scene.json.value("allow_fallback", false)) EXPECT_EQ(one->fallback, "") << "ran another code path";
+    if (!scene.json.value("allow_fallback", false)) {
+      EXPECT_EQ(one->fallback, "") << "ran another code path";
+    }
     const std::string reference = scene.reference;
     if (variant != reference) {
       const ErrorResult e = compare_outputs(reference_output(t, c, reference), *one, mode.outputs);
