@@ -39,7 +39,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonTransforms
   IOCore IOLegacy IOXML IOImage IOParallel IOExodus
   FiltersCore FiltersGeneral FiltersPoints ImagingCore
-  RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2 InteractionStyle)
+  RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2 InteractionStyle
+  ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2)
 if(FCV_WITH_OPENCL)
   find_package(OpenCLHeaders QUIET)
   find_package(OpenCLHeadersCpp QUIET)
