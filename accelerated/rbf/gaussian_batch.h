@@ -18,10 +18,13 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <string>
+#include <vector>
 
 namespace fcv::rbf {
 
-constexpr int kBatch = 16;  // fragments per batch: one AVX-512 register of floats
+constexpr int kBatch = 16;     // fragments per batch of the OpenCL kernels and the generic Lanes below
+constexpr int kMaxLanes = 64;  // the widest batch of any ISA path (GaussianPath::lanes)
 
 // 2^f ≈ Σ kExp2Poly[k] f^k for f ∈ [−½, ½]: a degree-5 fit of relative error 1.6e-7 (2.4e-7 with float
 // rounding); 2^x = 2^f · 2^n for x = n + f, n the nearest integer.
@@ -78,5 +81,47 @@ inline void accumulate_gaussians(const float* cx, const float* cy, const float* 
   }
   store_lanes(acc, sum);
 }
+
+// ---- ISA paths (gaussian_paths.cpp) -------------------------------------------------------
+// The same batch sum, written per vector ISA and batch width, chosen at run time so that one
+// binary (FCV_NATIVE=ON or OFF) runs the widest path the CPU has:
+//   scalar    portable C++, one lane at a time (what the compiler makes of it for the build's -march);
+//   avx2      AVX2 + FMA intrinsics, 8 lanes per ymm register;
+//   avx512    AVX-512F intrinsics, 16 lanes per zmm register (compiled always, through
+//             __attribute__((target)); selected only where the CPU and OS have it).
+// Every path evaluates the same operations in the same order per lane (a lane's sum over j is
+// sequential, as above); they differ only in FMA contraction (the scalar path contracts where
+// the compiler does), so they agree to a few float roundings per term (tests/rbf/test_isa_paths.cpp).
+// The environment variable FCV_ISA=scalar|avx2|avx512[:LANES] forces a path (and a batch width);
+// the variant reports the path it ran in its record's code_path.
+enum class Isa { scalar, avx2, avx512 };
+
+// acc[p] += Σ_j w[j] 2^(−a[j] |x_p − c_j|²) for the `lanes` fragments of xyz (x[lanes], y[lanes], z[lanes]).
+using GaussianBatchFn = void (*)(const float* cx, const float* cy, const float* cz, const float* a, const float* w,
+                                 unsigned count, const float* xyz, float* acc);
+
+struct GaussianPath {
+  Isa isa = Isa::scalar;
+  int lanes = kBatch;         // the batch width: fragments per batch (FragmentBatches::width)
+  GaussianBatchFn fn = nullptr;
+  const char* isa_name() const;                  // "scalar", "avx2", "avx512"
+  std::string describe() const;                  // "avx2+fma, 16 lanes"
+};
+
+const char* isa_name(Isa isa);
+// Whether this CPU (and OS) can run `isa`.
+bool isa_supported(Isa isa);
+// Every compiled path (each ISA at each batch width), whether or not this CPU runs it.
+const std::vector<GaussianPath>& gaussian_paths();
+// The path of `isa` at `lanes` (0: the ISA's default width, the fastest measured); InputError
+// when none is compiled; does not check isa_supported.
+GaussianPath gaussian_path(Isa isa, int lanes = 0);
+// The widest ISA this CPU has, at its default width.
+GaussianPath best_gaussian_path();
+// The path a render uses: FCV_ISA when set (InputError when it names an unknown ISA or width, or
+// an ISA this CPU lacks), else best_gaussian_path(). `forced` (optional) tells which.
+GaussianPath selected_gaussian_path(bool* forced = nullptr);
+// The same for a given FCV_ISA value ("" = not set).
+GaussianPath parse_gaussian_path(const std::string& value);
 
 }  // namespace fcv::rbf

@@ -6,6 +6,7 @@ namespace fcv::rbf {
 
 void OctreeCpu::prepare(const Scene& scene, const RenderSettings& settings) {
   threads_ = settings.threads;
+  path_ = selected_gaussian_path(&forced_);
   scene_ = load_rbf_scene(scene, threads_);
   octree_ = std::make_unique<Octree>(*scene_.model, scene_.rbf.octree);
 }
@@ -13,11 +14,15 @@ void OctreeCpu::prepare(const Scene& scene, const RenderSettings& settings) {
 RenderOutput OctreeCpu::render() {
   RenderOutput out;
   OctreeWork work;
-  out.field = evaluate_fragments(*octree_, *scene_.frame, threads_, &work);
+  double kernel_ms = 0;
+  out.field = evaluate_fragments(*octree_, *scene_.frame, threads_, &work, path_, &kernel_ms);
   std::size_t hits = 0;
   out.image = compose_image(*scene_.frame, scene_.rbf, out.field,
                             [&](int, int, const Eigen::Vector3d& x) { return octree_->gradient(x); }, threads_, &hits);
   add_octree_counters(*octree_, *scene_.frame, work, hits, out);
+  out.counters["kernel_cpu_ms"] = kernel_ms;
+  if (kernel_ms > 0) out.counters["kernel_gflop_per_s_per_core"] = out.counters["gaussian_flops"] / (kernel_ms * 1e6);
+  out.code_path = "cpu: " + path_.describe() + (forced_ ? " (FCV_ISA)" : "");
   return out;
 }
 
@@ -27,6 +32,7 @@ void add_octree_counters(const Octree& octree, const RenderFrame& frame, const O
   out.counters["gaussians_evaluated"] = work.gaussians;
   out.counters["gaussians_padding"] = work.padding;
   out.counters["gaussian_lane_slots"] = work.lane_slots;
+  out.counters["gaussian_flops"] = 25 * work.lane_slots;  // gaussian_batch.h: 25 flops per lane and Gaussian
   out.counters["fragment_passes"] = work.passes;
   out.counters["gradients"] = double(gradients);
   out.counters["cells"] = double(octree.leaf_count());

@@ -2,6 +2,7 @@
 // cell by cell on all cores (octree_fragments.h), composited as the reference does. The OpenCL
 // variants fall back to it when no OpenCL device is there.
 #pragma once
+#include "accelerated/rbf/gaussian_batch.h"
 #include "accelerated/rbf/octree.h"
 #include "core/registry.h"
 #include "reference/rbf/render_frame.h"
@@ -18,6 +19,8 @@ class OctreeCpu : public Variant {
 
  private:
   int threads_ = 0;
+  GaussianPath path_;  // selected_gaussian_path() at prepare (FCV_ISA or the widest ISA the CPU has)
+  bool forced_ = false;
   LoadedRbfScene scene_;
   std::unique_ptr<Octree> octree_;
 };
@@ -25,8 +28,11 @@ class OctreeCpu : public Variant {
 struct OctreeWork;
 // The counters every octree variant reports: "cells" (leaves), "max_rbfs_per_cell", "rbfs_listed",
 // "fragments", "gaussians_evaluated" (padding included; isosurface gradients are counted in
-// "gradients"), "gaussians_padding", "fragment_passes", "gaussian_lane_slots" (what the kBatch-wide
-// batches compute, idle lanes included) and "gradients".
+// "gradients"), "gaussians_padding", "fragment_passes", "gaussian_lane_slots" (what the batches
+// compute, idle lanes included: it depends on the batch width), "gaussian_flops" (25 per lane slot,
+// gaussian_batch.h) and "gradients". octree-cpu adds "kernel_cpu_ms" (time in the batches, summed
+// over threads) and "kernel_gflop_per_s_per_core" (gaussian_flops / kernel_cpu_ms), rates that
+// fcv compare does not judge as work.
 void add_octree_counters(const Octree& octree, const RenderFrame& frame, const OctreeWork& work, std::size_t gradients,
                          RenderOutput& out);
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <limits>
 
@@ -35,7 +36,7 @@ CellTraversal::CellTraversal(const Octree& octree, const RenderFrame& frame) : o
   }
 }
 
-FragmentBatches CellTraversal::tile(std::size_t t) const {
+FragmentBatches CellTraversal::tile(std::size_t t, int width) const {
   const RenderFrame& frame = *frame_;
   const auto& cells = octree_->cells();
   const int x0 = int(t % std::size_t(tiles_x_)) * kTile, y0 = int(t / std::size_t(tiles_x_)) * kTile;
@@ -71,8 +72,9 @@ FragmentBatches CellTraversal::tile(std::size_t t) const {
   std::vector<std::uint32_t> start(order_.size() + 1, 0);
   for (int r : leaf_rank) ++start[std::size_t(r) + 1];
   std::size_t batches = 0;
+  const std::size_t W = std::size_t(width);
   for (std::size_t r = 0; r < order_.size(); ++r) {
-    batches += (start[r + 1] + kBatch - 1) / kBatch;
+    batches += (start[r + 1] + W - 1) / W;
     start[r + 1] += start[r];
   }
   std::vector<std::uint32_t> sorted(index.size());
@@ -81,23 +83,24 @@ FragmentBatches CellTraversal::tile(std::size_t t) const {
     for (std::size_t i = 0; i < index.size(); ++i) sorted[next[std::size_t(leaf_rank[i])]++] = std::uint32_t(i);
   }
   FragmentBatches out;
+  out.width = width;
   out.leaf.reserve(batches);
   out.lanes.reserve(batches);
-  out.field_index.resize(batches * kBatch);
-  out.xyz.resize(batches * 3 * kBatch);
+  out.field_index.resize(batches * W);
+  out.xyz.resize(batches * 3 * W);
   std::size_t b = 0;
   for (std::size_t r = 0; r < order_.size(); ++r)
-    for (std::size_t f = start[r]; f < start[r + 1]; f += kBatch, ++b) {
-      const std::size_t n = std::min<std::size_t>(kBatch, start[r + 1] - f);
+    for (std::size_t f = start[r]; f < start[r + 1]; f += W, ++b) {
+      const std::size_t n = std::min<std::size_t>(W, start[r + 1] - f);
       out.leaf.push_back(order_[r]);
       out.lanes.push_back(int(n));
-      float* xyz = &out.xyz[b * 3 * kBatch];
-      for (std::size_t p = 0; p < std::size_t(kBatch); ++p) {
+      float* xyz = &out.xyz[b * 3 * W];
+      for (std::size_t p = 0; p < W; ++p) {
         const std::size_t i = sorted[f + std::min(p, n - 1)];
-        out.field_index[b * kBatch + p] = index[i];
+        out.field_index[b * W + p] = index[i];
         xyz[p] = local[i][0];
-        xyz[kBatch + p] = local[i][1];
-        xyz[2 * kBatch + p] = local[i][2];
+        xyz[W + p] = local[i][1];
+        xyz[2 * W + p] = local[i][2];
       }
     }
   return out;
@@ -110,7 +113,7 @@ OctreeWork CellTraversal::work(const FragmentBatches& batches) const {
     w.gaussians += double(batches.lanes[b]) * cell.padded;
     w.padding += double(batches.lanes[b]) * (cell.padded - cell.count);
     w.passes += double(batches.lanes[b]) * cell.passes;
-    w.lane_slots += double(kBatch) * cell.padded;
+    w.lane_slots += double(batches.width) * cell.padded;
   }
   return w;
 }
@@ -120,38 +123,52 @@ float CellTraversal::offset(const FragmentBatches& batches, std::size_t b, int p
   const OctreeCell& cell = octree_->cells()[std::size_t(leaf)];
   const float bias = float(octree_->model().bias);
   if (!cell.has_corner_error) return bias;
-  const float* xyz = &batches.xyz[b * 3 * kBatch];
-  const Eigen::Vector3d x = cell.origin + Eigen::Vector3d(xyz[p], xyz[kBatch + p], xyz[2 * kBatch + p]);
+  const std::size_t W = std::size_t(batches.width);
+  const float* xyz = &batches.xyz[b * 3 * W];
+  const Eigen::Vector3d x = cell.origin + Eigen::Vector3d(xyz[p], xyz[W + p], xyz[2 * W + p]);
   return bias + float(octree_->corner_error(leaf, x));
 }
 
-std::vector<double> evaluate_fragments(const Octree& octree, const RenderFrame& frame, int threads, OctreeWork* work) {
+std::vector<double> evaluate_fragments(const Octree& octree, const RenderFrame& frame, int threads, OctreeWork* work,
+                                       const GaussianPath& path, double* kernel_cpu_ms) {
   std::vector<double> field(frame.fragment_count());
   const CellTraversal traversal(octree, frame);
   const RbfArrays& rbf = octree.rbfs();
   std::vector<OctreeWork> tile_work(traversal.tiles());
+  std::vector<double> tile_ms(kernel_cpu_ms ? traversal.tiles() : 0);
+  const std::size_t W = std::size_t(path.lanes);
   parallel_for(0, traversal.tiles(), threads, [&](std::size_t t) {
-    const FragmentBatches batches = traversal.tile(t);
-    alignas(64) float acc[kBatch];
+    const FragmentBatches batches = traversal.tile(t, path.lanes);
+    alignas(64) float acc[kMaxLanes];
+    const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t b = 0; b < batches.size(); ++b) {
       const OctreeCell& cell = octree.cells()[std::size_t(batches.leaf[b])];
-      std::fill(acc, acc + kBatch, 0.0f);
+      std::fill(acc, acc + W, 0.0f);
       // Fig. 3: passes of at most pass_size() RBFs; acc is the intermediate buffer between passes.
       for (std::uint32_t first = 0; first < cell.padded; first += octree.pass_size()) {
         const std::uint32_t len = std::min(octree.pass_size(), cell.padded - first);
         const std::uint32_t o = cell.offset + first;
-        accumulate_gaussians(&rbf.cx[o], &rbf.cy[o], &rbf.cz[o], &rbf.a[o], &rbf.w[o], len, &batches.xyz[b * 3 * kBatch], acc);
+        path.fn(&rbf.cx[o], &rbf.cy[o], &rbf.cz[o], &rbf.a[o], &rbf.w[o], len, &batches.xyz[b * 3 * W], acc);
       }
       for (int p = 0; p < batches.lanes[b]; ++p)  // Fig. 5: "add bias and interpolated error"
-        field[batches.field_index[b * kBatch + std::size_t(p)]] = double(acc[p] + traversal.offset(batches, b, p));
+        field[batches.field_index[b * W + std::size_t(p)]] = double(acc[p] + traversal.offset(batches, b, p));
     }
+    if (kernel_cpu_ms) tile_ms[t] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     tile_work[t] = traversal.work(batches);
   });
   if (work) {
     *work = {};
     for (const OctreeWork& t : tile_work) work->add(t);
   }
+  if (kernel_cpu_ms) {
+    *kernel_cpu_ms = 0;
+    for (double ms : tile_ms) *kernel_cpu_ms += ms;
+  }
   return field;
+}
+
+std::vector<double> evaluate_fragments(const Octree& octree, const RenderFrame& frame, int threads, OctreeWork* work) {
+  return evaluate_fragments(octree, frame, threads, work, selected_gaussian_path());
 }
 
 }  // namespace fcv::rbf

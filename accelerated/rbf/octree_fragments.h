@@ -29,7 +29,7 @@ struct OctreeWork {
   double gaussians = 0;   // Gaussians evaluated for real fragments, padding included
   double padding = 0;     // of which zero-weight padding
   double passes = 0;      // fragment passes (a fragment of a k-pass cell counts k)
-  double lane_slots = 0;  // Gaussians the kBatch-wide batches compute, idle lanes of partial batches included
+  double lane_slots = 0;  // Gaussians the batches compute, idle lanes of partial batches included
   void add(const OctreeWork& o) {
     gaussians += o.gaussians;
     padding += o.padding;
@@ -59,13 +59,15 @@ struct UninitializedAllocator : std::allocator<T> {
   }
 };
 
-// A tile's fragments grouped by leaf, leaves front to back, kBatch per batch (a leaf's last batch
-// repeats its last fragment in the unused lanes).
+// A tile's fragments grouped by leaf, leaves front to back, `width` per batch (a leaf's last batch
+// repeats its last fragment in the unused lanes). The width is kBatch for the OpenCL kernels, the
+// CPU path's GaussianPath::lanes on the CPU.
 struct FragmentBatches {
+  int width = kBatch;                     // lanes per batch
   std::vector<int> leaf;                  // per batch
   std::vector<int> lanes;                 // per batch: fragments in use
-  std::vector<std::size_t, UninitializedAllocator<std::size_t>> field_index;  // kBatch per batch
-  std::vector<float, UninitializedAllocator<float>> xyz;  // 3 kBatch per batch: x[kBatch], y[kBatch], z[kBatch], relative to the leaf's origin
+  std::vector<std::size_t, UninitializedAllocator<std::size_t>> field_index;  // width per batch
+  std::vector<float, UninitializedAllocator<float>> xyz;  // 3 width per batch: x[width], y[width], z[width], relative to the leaf's origin
   std::size_t size() const { return leaf.size(); }
 };
 
@@ -74,7 +76,7 @@ class CellTraversal {
   static constexpr int kTile = 32;
   CellTraversal(const Octree& octree, const RenderFrame& frame);
   std::size_t tiles() const { return std::size_t(tiles_x_) * std::size_t(tiles_y_); }
-  FragmentBatches tile(std::size_t t) const;
+  FragmentBatches tile(std::size_t t, int width = kBatch) const;
   // The work of evaluating `batches`.
   OctreeWork work(const FragmentBatches& batches) const;
   // Bias plus the interpolated corner error (Fig. 5: "add bias and interpolated error") at lane p of batch b.
@@ -93,7 +95,11 @@ class CellTraversal {
   }
 };
 
-// The CPU evaluation: every tile on its own thread, batches through accumulate_gaussians.
+// The CPU evaluation: every tile on its own thread, batches of path.lanes through path.fn
+// (gaussian_batch.h; default: selected_gaussian_path()). `kernel_cpu_ms` (optional): the time
+// spent in the batches, summed over threads.
+std::vector<double> evaluate_fragments(const Octree& octree, const RenderFrame& frame, int threads, OctreeWork* work,
+                                       const GaussianPath& path, double* kernel_cpu_ms = nullptr);
 std::vector<double> evaluate_fragments(const Octree& octree, const RenderFrame& frame, int threads, OctreeWork* work);
 
 }  // namespace fcv::rbf

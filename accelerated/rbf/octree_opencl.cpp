@@ -284,7 +284,6 @@ class OctreeOpenCl : public Variant {
   RenderOutput render() override {
     if (fallback_) {
       RenderOutput out = fallback_->render();
-      out.code_path = "cpu";
       out.fallback = fallback_reason_;
       out.counters["opencl_fallback"] = 1;
       return out;
@@ -485,7 +484,6 @@ class OctreeOpenClFallback : public Variant {
   }
   RenderOutput render() override {
     RenderOutput out = cpu_.render();
-    out.code_path = "cpu";
     out.fallback = kReason;
     out.counters["opencl_fallback"] = 1;
     return out;

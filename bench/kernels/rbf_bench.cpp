@@ -6,8 +6,13 @@
 //   reference-double  reference/rbf Model::evaluate: every RBF, double precision, std::exp
 //                     (scalar, one point at a time);
 //   batch-float16     accelerated/rbf/gaussian_batch.h accumulate_gaussians: kBatch = 16
-//                     fragments in one vector of floats, base-2 polynomial exponential (the
-//                     inner loop of octree-cpu, octree_fragments.cpp).
+//                     fragments in one GCC vector of floats, base-2 polynomial exponential (the
+//                     generic form, as the compiler lowers it for the build's -march);
+//   batch-<isa>-<W>   the ISA paths of octree-cpu (gaussian_paths.cpp; scalar, avx2, avx512)
+//                     at batch width W lanes: rbf/batch-avx2-16/100 is the inner loop octree-cpu
+//                     runs on an AVX2 CPU. Paths the CPU cannot run are not registered.
+// FLOP/s counts 25 flops per Gaussian and lane (gaussian_batch.h); divide by `fcv machine`'s
+// FMA peak per core for the fraction of peak.
 // Both evaluate the same model: the batch reads the float lists of an octree of that model
 // built with max_depth 0 (one leaf listing every RBF), so the batch's a_j = log2(e)/(2σ_j²) and
 // the cell-relative centres come from accelerated/rbf/octree.cpp as in the renderer.
@@ -16,6 +21,7 @@
 #include "bench/kernels/test_volumes.h"
 #include "bench/kernels/variants.h"
 
+#include <algorithm>
 #include <memory>
 #include <random>
 #include <vector>
@@ -30,6 +36,7 @@ struct RbfFixture {
   std::unique_ptr<rbf::Octree> octree;  // one leaf: every RBF
   std::vector<Eigen::Vector3d> points;  // world
   std::vector<float> xyz;               // the same points relative to the leaf's origin, kBatch x, y, z per batch
+  std::vector<Eigen::Vector3f> local;   // the same, one per point
   unsigned rbfs = 0;
 };
 
@@ -57,6 +64,7 @@ RbfFixture make_fixture(unsigned rbfs) {
     for (int p = 0; p < rbf::kBatch; ++p) {
       const Eigen::Vector3d x(4 * u(rng), 4 * u(rng), 4 * u(rng));
       f.points.push_back(x);
+      f.local.push_back((x - leaf.origin).cast<float>());
       for (int a = 0; a < 3; ++a)
         f.xyz[(std::size_t(b) * 3 + std::size_t(a)) * rbf::kBatch + std::size_t(p)] = float(x[a] - leaf.origin[a]);
     }
@@ -106,11 +114,38 @@ void BM_RbfGaussians(benchmark::State& state) {
   set_counters(state, double(f.points.size()) * f.rbfs, V::cost);
 }
 
+// One ISA path at its width W: the fixture's points in batches of W (x[W], y[W], z[W]).
+void BM_RbfPath(benchmark::State& state, rbf::GaussianPath path) {
+  const RbfFixture& f = fixture(unsigned(state.range(0)));
+  if (f.rbfs != unsigned(state.range(0))) state.SkipWithError("the octree's leaf does not list every RBF");
+  const std::size_t W = std::size_t(path.lanes), batches = f.local.size() / W;
+  std::vector<float> xyz(batches * 3 * W);
+  for (std::size_t b = 0; b < batches; ++b)
+    for (std::size_t p = 0; p < W; ++p)
+      for (std::size_t a = 0; a < 3; ++a) xyz[(b * 3 + a) * W + p] = f.local[b * W + p][int(a)];
+  const rbf::RbfArrays& r = f.octree->rbfs();
+  alignas(64) float acc[rbf::kMaxLanes];
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < batches; ++b) {
+      std::fill(acc, acc + W, 0.0f);
+      path.fn(r.cx.data(), r.cy.data(), r.cz.data(), r.a.data(), r.w.data(), f.rbfs, &xyz[b * 3 * W], acc);
+      benchmark::DoNotOptimize(acc);
+    }
+  }
+  set_counters(state, double(batches * W) * f.rbfs, ItemCost{5.0 * sizeof(float) / double(W), 25});
+}
+
 [[maybe_unused]] const bool registered = [] {
   for_each_variant(Variants<ReferenceDouble, BatchFloat16>{}, [](auto variant) {
     using V = typename decltype(variant)::type;
     register_body(std::string("rbf/") + V::name, BM_RbfGaussians<V>)->Arg(20)->Arg(64)->Arg(100);
   });
+  for (const rbf::GaussianPath& path : rbf::gaussian_paths()) {
+    if (!rbf::isa_supported(path.isa)) continue;
+    const std::string name = std::string("rbf/batch-") + path.isa_name() + "-" + std::to_string(path.lanes);
+    benchmark::RegisterBenchmark(name.c_str(), [path](benchmark::State& s) { BM_RbfPath(s, path); })
+        ->Arg(20)->Arg(64)->Arg(100);
+  }
   return true;
 }();
 

@@ -196,7 +196,7 @@ TEST(RbfAccel, OpenClVariantsRunTheirKernelsOrSayTheyFellBack) {
     EXPECT_EQ(out.counters.count("opencl_fallback"), 0u) << variant;
     std::cout << "[ measured ] " << variant << " ran on " << out.code_path << "\n";
 #else
-    EXPECT_EQ(out.code_path, "cpu") << variant;
+    EXPECT_EQ(out.code_path.rfind("cpu: ", 0), 0u) << variant << ": code_path \"" << out.code_path << "\"";
     EXPECT_NE(out.fallback.find("FCV_WITH_OPENCL=OFF"), std::string::npos) << variant << ": fallback \"" << out.fallback << "\"";
 #endif
   }
@@ -211,12 +211,13 @@ TEST(RbfAccel, WithoutAPlatformTheFallbackIsVisibleAndEqualsTheCpu) {
   const RenderOutput cpu = render(scene, "octree-cpu", 2);
   for (const std::string variant : {"octree-opencl", "octree-opencl-half"}) {
     const RenderOutput out = render(scene, variant, 2);
-    EXPECT_EQ(out.code_path, "cpu") << variant;
+    EXPECT_EQ(out.code_path.rfind("cpu: ", 0), 0u) << variant << ": code_path \"" << out.code_path << "\"";
 #if FCV_RBF_OPENCL
     EXPECT_NE(out.fallback.find("no OpenCL platform"), std::string::npos) << variant << ": fallback \"" << out.fallback << "\"";
 #else
     EXPECT_NE(out.fallback.find("FCV_WITH_OPENCL=OFF"), std::string::npos) << variant << ": fallback \"" << out.fallback << "\"";
 #endif
+    EXPECT_EQ(out.code_path, cpu.code_path) << variant;
     EXPECT_EQ(out.field, cpu.field) << variant;
   }
 }
