@@ -28,6 +28,45 @@ class Context:
         return self.info(technique).get("section") or technique
 
 
+def cpu_description(machine):
+    """"AMD EPYC (family 25, model 1; AVX2; 2 cores)": the model name, and the family/model, vector ISA
+    and core count where the file has them (older files name the model only)."""
+    parts = []
+    if machine.get("cpu_family") is not None and machine.get("cpu_model") is not None:
+        parts.append("family %s, model %s" % (machine["cpu_family"], machine["cpu_model"]))
+    isa = machine.get("vector_isa")
+    if isa:
+        parts.append({"avx512": "AVX-512", "avx2": "AVX2+FMA"}.get(isa, isa))
+    if machine.get("fcv_isa"):
+        parts.append("FCV_ISA=%s" % machine["fcv_isa"])
+    if machine.get("cores"):
+        parts.append("%s cores" % machine["cores"])
+    name = machine.get("cpu", "?")
+    return "%s (%s)" % (name, "; ".join(parts)) if parts else name
+
+
+def code_paths(records):
+    """Per variant, the code paths its records ran ("octree-cpu: cpu: avx2+fma, 16 lanes, kernel 48.1
+    GFLOP/s per core"), in first-seen order; fallbacks are listed with the failures."""
+    seen = {}
+    for r in records:
+        path = r.get("code_path")
+        if not path or r.get("fallback"):
+            continue
+        key = (r.get("variant", "?"), path)
+        rate = (r.get("counters") or {}).get("kernel_gflop_per_s_per_core")
+        entry = seen.setdefault(key, [])
+        if isinstance(rate, (int, float)):
+            entry.append(rate)
+    out = []
+    for (variant, path), rates in seen.items():
+        text = "%s: %s" % (variant, path)
+        if rates:
+            text += ", kernel %.1f GFLOP/s per core (best record)" % max(rates)
+        out.append(text)
+    return out
+
+
 def header(report, doc):
     machine = doc.get("machine") or {}
     commit = machine.get("git_commit")
@@ -40,8 +79,11 @@ def header(report, doc):
                     "changes (commit `%s`): no commit reproduces them. Rerun from a clean checkout "
                     "(`bash scripts/paper.sh`) before quoting them." % commit)
     report.text("Machine: %s, %s threads; %s; %s; fcv %s%s. Started %s." % (
-        machine.get("cpu", "?"), machine.get("threads", "?"), machine.get("os", "?"), machine.get("compiler", "?"),
+        cpu_description(machine), machine.get("threads", "?"), machine.get("os", "?"), machine.get("compiler", "?"),
         doc.get("fcv_version", "?"), (", commit `%s`" % commit) if commit else "", doc.get("started", "?")))
+    paths = code_paths(doc.get("records") or [])
+    if paths:
+        report.text("Code paths: " + "; ".join(paths) + ".")
     report.text("Time per frame is the median of the timed runs after one warm-up frame. Errors are against "
                 "the case's reference (PSNR and SSIM of images composited over black; relative RMS and max "
                 "error of fields). Peers (other libraries) are marked *(peer)* and drawn hollow in the charts.")
