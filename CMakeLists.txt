@@ -14,6 +14,13 @@ if(FCV_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${FCV_CCACHE})
 endif()
 
+# The presets build in unity mode (CMAKE_UNITY_BUILD, CMAKE_UNITY_BUILD_BATCH_SIZE sources per
+# translation unit): CLI11, nlohmann-json and GoogleTest are then parsed and instantiated once per
+# batch instead of once per source, which keeps a clean CI build within its budget on 2 cores.
+# So no two sources of one target may define the same name in an anonymous namespace: shared
+# helpers go in a header (core/text.h, tests/common/).
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8 CACHE STRING "sources per unity translation unit")
+
 option(FCV_WITH_OPENCL "Build the OpenCL variants (PoCL on the CPU, any OpenCL 2+ platform)" ON)
 option(FCV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FCV_NATIVE "Compile for the build machine's CPU (-march=native)" ON)

@@ -15,3 +15,6 @@ add_executable(fcv_bench ${FCV_BENCH_SOURCES})
 target_link_libraries(fcv_bench PRIVATE fcv_core fcv_datasets ${FCV_TECHNIQUE_LIBS} ${FCV_HARNESS_LIB}
   ${VTK_LIBRARIES} benchmark::benchmark_main)
 vtk_module_autoinit(TARGETS fcv_bench MODULES ${VTK_LIBRARIES})
+# Each family registers its benchmarks from a file-local initializer of the same name, and the
+# timings should not depend on which families share a translation unit: one object per file.
+set_target_properties(fcv_bench PROPERTIES UNITY_BUILD OFF)

@@ -27,7 +27,9 @@ using ProceduralParams = std::map<std::string, std::string>;
 // between x0 and x1 has tan(theta) = x1 - x0 = w (u_1 - u_0): a triangular distribution on
 // [-w, w], so an angular brush's selected fraction is known in closed form (tests/parcoords).
 // nan=f blanks each cell with probability f (an independent stream; the chain uses the value
-// before blanking); text=1 appends a text column "id" ("row<i>").
+// before blanking); text=1 appends a text column "id" ("row<i>"). Stability cases: distinct=N
+// makes row i repeat the chain of row i mod N (moved by jitter * (u - 1/2) per cell, an
+// independent stream), constant=K sets the last K columns to 0.5 (a zero-range axis).
 struct ProceduralTable {
   std::size_t rows = 10000;
   int dims = 8;
@@ -35,6 +37,10 @@ struct ProceduralTable {
   std::uint64_t seed = 1;
   double nan_fraction = 0;
   bool text = false;
+  std::size_t distinct = 0;  // > 0: row i repeats the chain of row i mod distinct (saturation cases)
+  double jitter = 0;         // ... moved by jitter * (u - 1/2), u uniform per cell
+  int constant = 0;          // the last `constant` columns hold kConstantValue (zero range)
+  static constexpr double kConstantValue = 0.5;
   std::string parameters;  // canonical "rows=...,dims=...,..."
 
   Table generate(const std::string& name) const;

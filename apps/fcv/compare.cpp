@@ -1,5 +1,5 @@
 // fcv compare BASELINE.json RESULTS.json [--max-slowdown F] [--max-abs-slowdown F] [--max-work-growth F]
-//             [--max-error-growth F] [--ignore-machine]
+//             [--max-error-growth F] [--allow-cpu-change]
 #include "apps/fcv/command.h"
 #include "bench/runner/compare.h"
 #include "bench/runner/results_file.h"
@@ -28,7 +28,7 @@ void compare_command(const CompareOptions& o) {
   if (c.regression_count() > 0) command_exit_code() = 1;
 }
 
-CommandRegistrar reg(70, [](CLI::App& app) {
+CommandRegistrar reg_compare(70, [](CLI::App& app) {
   auto o = std::make_shared<CompareOptions>();
   auto* c = app.add_subcommand("compare", "regression check between two result files; exit 1 on a regression");
   c->add_option("baseline", o->baseline, "baseline result file")->required();
@@ -45,8 +45,12 @@ CommandRegistrar reg(70, [](CLI::App& app) {
   c->add_option("--max-error-growth", o->thresholds.max_error_growth,
                 "growth factor of the error (RMSE; 1.25 = 1.9 dB PSNR) that is a regression; default 1.25")
       ->check(CLI::PositiveNumber);
-  c->add_flag("--ignore-machine", o->thresholds.ignore_machine,
-              "compare files of different machines: judge work counters, errors and budgets, not times or instruction counts");
+  c->add_flag("--allow-cpu-change", o->thresholds.allow_cpu_change,
+              "compare files of different CPUs (model name, family/model, vector ISA, hardware threads) and records of "
+              "different code paths (code_path: the ISA path, the OpenCL device): judge work counters, errors and budgets, "
+              "not times or instruction counts. Without it such files are refused (exit 2) and such pairs are regressions");
+  // The option's first name (fcv 0.1.0); kept so that scripts that pass it still run.
+  c->add_flag("--ignore-machine", o->thresholds.allow_cpu_change, "the old name of --allow-cpu-change")->group("");
   c->callback([o] { compare_command(*o); });
 });
 

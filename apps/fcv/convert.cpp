@@ -27,7 +27,7 @@ std::vector<std::string> extensions_for(const std::string& kind) {
   return {};
 }
 
-CommandRegistrar reg(30, [](CLI::App& app) {
+CommandRegistrar reg_convert(30, [](CLI::App& app) {
   auto opts = std::make_shared<ConvertOptions>();
   auto* c = app.add_subcommand("convert", "write a data set as .vti/.nhdr (volumes), .vts/.vtu (meshes) or .csv (tables)");
   c->add_option("dataset", opts->dataset, "data set name (with parameters) or file path")->required();

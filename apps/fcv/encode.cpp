@@ -75,7 +75,7 @@ void run_encode(const EncodeArgs& a) {
   }
 }
 
-CommandRegistrar reg(50, [](CLI::App& app) {
+CommandRegistrar reg_encode(50, [](CLI::App& app) {
   auto args = std::make_shared<EncodeArgs>();
   auto* c = app.add_subcommand("encode", "RBF-encode a data set into a model file (smallest model meeting the tolerance)");
   c->add_option("input", args->input, "a name from `fcv list datasets`, or a file")->required();

@@ -179,7 +179,7 @@ struct InfoOptions {
   bool json = false;
 };
 
-CommandRegistrar reg(20, [](CLI::App& app) {
+CommandRegistrar reg_info(20, [](CLI::App& app) {
   auto opts = std::make_shared<InfoOptions>();
   auto* c = app.add_subcommand("info", "describe a data set (a name from 'fcv list datasets', or a file) as the reader saw it");
   c->add_option("dataset", opts->dataset, "data set name (with parameters, e.g. gaussian-blob:size=32) or file path")->required();

@@ -139,7 +139,7 @@ struct ListOptions {
   bool json = false;
 };
 
-CommandRegistrar reg(10, [](CLI::App& app) {
+CommandRegistrar reg_list(10, [](CLI::App& app) {
   auto opts = std::make_shared<ListOptions>();
   auto* c = app.add_subcommand("list", "list techniques, variants, data sets or suites");
   c->add_option("what", opts->what, "techniques | variants | datasets | suites")

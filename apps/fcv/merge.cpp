@@ -29,7 +29,7 @@ void merge_command(const MergeOptions& o) {
   std::cerr << "fcv merge: wrote " << merged["records"].size() << " records of " << files.size() << " files to " << o.out << "\n";
 }
 
-CommandRegistrar reg(65, [](CLI::App& app) {
+CommandRegistrar reg_merge(65, [](CLI::App& app) {
   auto o = std::make_shared<MergeOptions>();
   auto* c = app.add_subcommand("merge", "merge the result files of a run's shards (fcv run --shard K/N) into one");
   c->add_option("results", o->inputs, "result files, one per shard")->required()->expected(1, -1);

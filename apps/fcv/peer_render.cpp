@@ -35,7 +35,7 @@ void peer_render(const PeerRenderOptions& o) {
   command_exit_code() = serve_variant(*variant, scene, RenderSettings{o.threads}, std::cin, std::cout);
 }
 
-CommandRegistrar reg(200, [](CLI::App& app) {
+CommandRegistrar reg_peer_render(200, [](CLI::App& app) {
   auto o = std::make_shared<PeerRenderOptions>();
   auto* c = app.add_subcommand("peer-render", "");  // no description: hidden from --help
   c->group("");

@@ -37,7 +37,7 @@ void run_pick(const PickOptions& o) {
   for (auto it = j["values"].begin(); it != j["values"].end(); ++it) std::cout << "  " << it.key() << ": " << it.value().dump() << "\n";
 }
 
-CommandRegistrar reg(45, [](CLI::App& app) {
+CommandRegistrar reg_pick(45, [](CLI::App& app) {
   auto o = std::make_shared<PickOptions>();
   auto* c = app.add_subcommand("pick", "detail on demand: the parcoords polyline nearest a pixel, with all its values");
   c->add_option("scene", o->scene, "parcoords scene file (JSON)")->required();

@@ -104,7 +104,7 @@ void run_render(RenderOptions o) {
   }
 }
 
-CommandRegistrar reg(40, [](CLI::App& app) {
+CommandRegistrar reg_render(40, [](CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   auto* c = app.add_subcommand("render", "render one scene with one variant");
   c->add_option("scene", o->scene, "scene file (JSON)")->required();

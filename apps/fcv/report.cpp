@@ -89,7 +89,7 @@ void report_command(const ReportOptions& o) {
   std::cerr << "fcv report: wrote " << (std::filesystem::path(o.out) / "index.md").string() << "\n";
 }
 
-CommandRegistrar reg(80, [](CLI::App& app) {
+CommandRegistrar reg_report(80, [](CLI::App& app) {
   auto o = std::make_shared<ReportOptions>();
   auto* c = app.add_subcommand("report", "write paper-style tables and charts of a result file");
   c->add_option("results", o->results, "result file (from fcv run)")->required();

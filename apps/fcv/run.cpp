@@ -57,7 +57,7 @@ void run_command(const RunCommandOptions& o) {
   command_exit_code() = 1;
 }
 
-CommandRegistrar reg(60, [](CLI::App& app) {
+CommandRegistrar reg_run(60, [](CLI::App& app) {
   auto o = std::make_shared<RunCommandOptions>();
   auto* c = app.add_subcommand("run", "run every case x variant of a suite: time, error against the reference, budget");
   c->add_option("suite", o->suite, "suite name (fcv list suites) or suite file")->required();

@@ -4,6 +4,7 @@
 // fields may span lines; CRLF or LF line ends; a UTF-8 byte-order mark is skipped.
 #include "core/error.h"
 #include "core/files.h"
+#include "core/text.h"
 #include "datasets/readers.h"
 
 #include <charconv>
@@ -79,13 +80,6 @@ std::vector<Row> split_rows(const std::string& text, const std::string& where) {
     rows.push_back(std::move(row));
   }
   return rows;
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t");
-  return s.substr(b, e - b + 1);
 }
 
 // A finite number, or nothing.

@@ -1,21 +1,16 @@
 // Which reader or writer a file name calls for.
 #include "core/error.h"
+#include "core/text.h"
 #include "datasets/readers.h"
-
-#include <cmath>
 #include "datasets/registry.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace fcv {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string lower(std::string s) {
-  for (auto& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // ".nii.gz" counts as one extension.
 std::string extension_of(const fs::path& path) {

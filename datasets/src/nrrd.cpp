@@ -5,6 +5,7 @@
 // encoding raw (gzip only when built with zlib: FCV_WITH_ZLIB), line skip, byte skip (-1 too).
 #include "core/error.h"
 #include "core/files.h"
+#include "core/text.h"
 #include "datasets/readers.h"
 
 #include <algorithm>
@@ -26,18 +27,6 @@ namespace fcv {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::string lower(std::string s) {
-  for (auto& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // One "field: value" line of the header.
 struct Field {

@@ -45,7 +45,9 @@ const Generator kGenerators[] = {
     {"table", "table",
      "table of chained correlations (parallel coordinates, angular brushes with analytic answers): x0 = u0, "
      "x[k+1] = (1-mix) x[k] + mix u[k+1] for even k, 1 - that for odd k, u i.i.d. uniform [0,1); "
-     "rows, dims, mix, seed, nan (fraction of NaN cells), text=1 adds a text column 'id'"},
+     "rows, dims, mix, seed, nan (fraction of NaN cells), text=1 adds a text column 'id'; for stability cases: "
+     "distinct=N (row i repeats row i mod N, plus jitter times a uniform in [-1/2, 1/2)), constant=K (the last K "
+     "columns are 0.5: zero range)"},
 };
 
 const Generator* find_generator(const std::string& name) {
@@ -170,6 +172,9 @@ ProceduralTable procedural_table_from_params(const ProceduralParams& params, con
   t.seed = std::uint64_t(r.integer("seed", 1, 0, 1000000000));
   t.nan_fraction = r.number("nan", 0, 0, 0.999);
   t.text = r.integer("text", 0, 0, 1) != 0;
+  t.distinct = std::size_t(r.integer("distinct", 0, 0, 100000000));
+  t.jitter = r.number("jitter", 0, 0, 1);
+  t.constant = int(r.integer("constant", 0, 0, t.dims));
   t.parameters = r.finish();
   return t;
 }
@@ -185,11 +190,14 @@ Table ProceduralTable::generate(const std::string& name) const {
   constexpr std::size_t kBlock = 1 << 14;
   parallel_for(0, (rows + kBlock - 1) / kBlock, 0, [&](std::size_t b) {
     for (std::size_t i = b * kBlock; i < std::min(rows, (b + 1) * kBlock); ++i) {
-      double x = value_chain_start(i);
+      const std::size_t source = distinct > 0 ? i % distinct : i;  // the row whose chain row i repeats
+      double x = value_chain_start(source);
       for (int k = 0; k < dims; ++k) {
-        if (k > 0) x = value_chain_next(x, k - 1, i);
+        if (k > 0) x = value_chain_next(x, k - 1, source);
         const bool missing = nan_fraction > 0 && table_uniform(seed, 1, std::uint64_t(k), i) < nan_fraction;
-        table.columns[std::size_t(k)].values[i] = missing ? std::numeric_limits<double>::quiet_NaN() : x;
+        double v = k >= dims - constant ? kConstantValue : x;
+        if (source != i && k < dims - constant) v += jitter * (table_uniform(seed, 2, std::uint64_t(k), i) - 0.5);
+        table.columns[std::size_t(k)].values[i] = missing ? std::numeric_limits<double>::quiet_NaN() : v;
       }
     }
   });

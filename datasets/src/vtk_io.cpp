@@ -6,6 +6,7 @@
 // then checked again (sizes, NaN/Inf, mesh indices) before it lands in fcv's types.
 #include "core/error.h"
 #include "core/files.h"
+#include "core/text.h"
 #include "datasets/readers.h"
 
 #include <vtkAOSDataArrayTemplate.h>
@@ -349,11 +350,6 @@ MetaHeader read_meta_header(const fs::path& path) {
     ++line_no;
     const auto eq = line.find('=');
     if (eq == std::string::npos) continue;
-    auto trim = [](std::string s) {
-      const auto b = s.find_first_not_of(" \t\r");
-      const auto e = s.find_last_not_of(" \t\r");
-      return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-    };
     const std::string key = trim(line.substr(0, eq));
     h.fields[key] = {trim(line.substr(eq + 1)), line_no};
     if (key == "ElementDataFile") break;  // the last field; binary data may follow (.mha)

@@ -14,6 +14,7 @@
 #include "core/registry.h"
 #include "reference/parcoords/parcoords_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -48,7 +49,24 @@ class ParcoordsReference : public Variant {
     });
     out.counters["rows"] = double(rows);
     out.counters["brush_nodes"] = double(s_.brushes.nodes.size());
+    summarize_selection(out);
     return out;
+  }
+
+  // The brush table of the report: rows fully selected (DOI = 1), rows touched (DOI > 0) and
+  // the DOI histogram in kDoiHistogramBins equal bins over [0, 1] (DOI = 1 in the last).
+  static void summarize_selection(RenderOutput& out) {
+    constexpr int kDoiHistogramBins = 10;
+    std::vector<double> histogram(kDoiHistogramBins, 0.0);
+    double selected = 0, touched = 0;
+    for (double d : out.rows) {
+      selected += d >= 1.0;
+      touched += d > 0.0;
+      histogram[std::size_t(std::clamp(int(d * kDoiHistogramBins), 0, kDoiHistogramBins - 1))] += 1;
+    }
+    out.counters["rows_selected"] = selected;
+    out.counters["rows_touched"] = touched;
+    out.details["doi_histogram"] = histogram;
   }
 
   RenderOutput draw() const {

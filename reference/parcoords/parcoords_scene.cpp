@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "core/registry.h"
 #include "datasets/registry.h"
+#include "reference/parcoords/axis_histograms.h"
 
 #include <algorithm>
 #include <cmath>
@@ -28,7 +29,7 @@ ParcoordsScene load_parcoords_scene(const Scene& scene, int threads) {
   const JsonFields f = scene.fields();
   f.warn_unknown({"technique", "dataset", "mode", "image", "reference", "budget", "allow_fallback", "axes", "mapping", "brushes", "doi",
                   "line_width", "blend", "density_gain", "density_bins", "padding", "focus_color", "context_color", "focus_opacity",
-                  "context_opacity", "axis_color", "axis_width", "background"});
+                  "context_opacity", "axis_color", "axis_width", "background", "histogram_bins", "histogram_opacity"});
   ParcoordsScene s;
   s.mode = TechniqueRegistry::get("parcoords").mode_of(scene.json, scene.file.string()).name;
   s.dataset = load_dataset_cached(scene.dataset);
@@ -76,7 +77,9 @@ ParcoordsScene load_parcoords_scene(const Scene& scene, int threads) {
     f.fail("padding", "the image (" + std::to_string(l.width) + "x" + std::to_string(l.height) + ") minus the padding leaves less than one pixel per gap for " +
                           std::to_string(n) + " axes");
   for (int i = 0; i < n; ++i) l.axis_x.push_back(int(std::lround(l.padding + double(i) * (double(l.width) - 2 * l.padding) / double(n - 1))));
-  (void)threads;
+  const int histogram_bins = int(f.integer("histogram_bins", 0, 0, 4096));
+  s.histogram_opacity = f.number("histogram_opacity", s.histogram_opacity, 0.0, 1.0);
+  if (histogram_bins > 0 && s.mode == "render") s.histograms = count_axis_histograms(s, histogram_bins, threads);
   return s;
 }
 
@@ -110,6 +113,7 @@ std::array<double, 4> density_tone_map(const Style& s, double r, double g, doubl
 void finish_frame(const ParcoordsScene& s, Image& image) {
   const Layout& l = s.layout;
   const Style& st = s.style;
+  draw_axis_histograms(s, image);
   if (st.axis_width > 0) {
     for (int x : l.axis_x) {
       const auto rect = draw2d::box(x - 0.5 * st.axis_width, l.pixel_y(1.0), x + 0.5 * st.axis_width, l.pixel_y(0.0));

@@ -53,6 +53,8 @@ struct ParcoordsScene {
   Style style;
   Layout layout;
   int density_bins = 0;                           // density-bins variant: bins per axis (0 = one per pixel row)
+  double histogram_opacity = 0.35;                // axis histograms (axis_histograms.h): bar opacity
+  std::vector<std::vector<double>> histograms;    // per axis, the row counts per bin ("histogram_bins"; none when empty)
 
   // Normalized coordinate of `row` on axis `a` (NaN for a missing cell).
   double y(std::size_t a, std::size_t row) const {
@@ -78,8 +80,8 @@ std::array<double, 4> line_rgba(const Style& s, double doi);
 // a = 1 - exp(-gain S_a), colour = rgb / S_a * a (the DOI-weighted mean line colour), 0 where S_a = 0.
 std::array<double, 4> density_tone_map(const Style& s, double r, double g, double b, double a);
 
-// The frame's last steps, the same for every variant: the axes (exact coverage of their
-// rectangles, composited over the lines) and the opaque background under everything.
+// The frame's last steps, the same for every variant: the axis histograms and the axes (exact
+// coverage of their rectangles, composited over the lines) and the opaque background under everything.
 void finish_frame(const ParcoordsScene& s, Image& image);
 
 }  // namespace fcv::parcoords

@@ -1,5 +1,7 @@
 // `fcv info` and `fcv convert` as a user runs them: exit statuses, messages on stderr that name
 // the file and the field or line, and no output file left behind by a failed conversion.
+#include "tests/common/test_files.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -25,25 +27,10 @@ struct FcvRun {
   std::string out, err;
 };
 
-fs::path temp_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(FCV_TEST_TMP) / "cli_data" / (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using fcv::testing_files::slurp;
+using fcv::testing_files::write_file;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_file(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-}
+fs::path temp_dir() { return fcv::testing_files::fresh_test_dir("cli_data"); }
 
 // Runs fcv with `args` (each single-quoted), capturing stdout and stderr.
 FcvRun fcv(const std::vector<std::string>& args, const fs::path& dir) {

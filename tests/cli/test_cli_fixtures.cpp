@@ -2,6 +2,8 @@
 // variant, suite.json) gets, with no edit elsewhere: `fcv list techniques`, `fcv run` on its
 // suite within budget, and a report with its own section, table and speed-versus-error chart.
 // Also: `fcv render` writes each output kind by extension, and its exit statuses.
+#include "tests/common/test_files.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -39,12 +41,7 @@ fs::path fresh(const std::string& name) {
   return d;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using fcv::testing_files::slurp;
 
 TEST(TechniqueFixtures, EachFolderIsListedRunWithinBudgetAndReported) {
   int folders = 0;

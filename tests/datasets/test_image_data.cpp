@@ -5,6 +5,7 @@
 #include "datasets/readers.h"
 #include "datasets/registry.h"
 #include "tests/common/input_error.h"
+#include "tests/common/test_files.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,16 +16,11 @@
 namespace fcv {
 namespace {
 
+
+
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-fs::path temp_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(FCV_TEST_TMP) / "image_data" / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 Image gradient(int w, int h) {
   Image im(w, h);
@@ -34,7 +30,7 @@ Image gradient(int w, int h) {
 }
 
 TEST(ImageData, PngAndExrReadAsPictures) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("image_data");
   const Image im = gradient(7, 5);
   write_image(im, dir / "g.exr");
   write_image(im, dir / "g.png");
@@ -54,7 +50,7 @@ TEST(ImageData, PngAndExrReadAsPictures) {
 }
 
 TEST(ImageData, NonFiniteValuesAreRejectedWithTheirPosition) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("image_data");
   Image im = gradient(4, 3);
   im.at(2, 1)[1] = std::numeric_limits<float>::quiet_NaN();
   im.at(3, 2)[0] = std::numeric_limits<float>::infinity();
@@ -65,7 +61,7 @@ TEST(ImageData, NonFiniteValuesAreRejectedWithTheirPosition) {
 }
 
 TEST(ImageData, ATruncatedOrForeignFileNamesTheFile) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("image_data");
   write_image(gradient(16, 16), dir / "ok.png");
   std::ifstream in(dir / "ok.png", std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

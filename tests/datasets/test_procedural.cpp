@@ -456,3 +456,26 @@ TEST(Basins, DampedMapConvergesToo) {
   EXPECT_EQ(r.attractor, 1);  // (1, 1, 1)
   EXPECT_GT(r.iterations, 5);  // linear convergence: many more steps than Newton's
 }
+
+// The stability knobs of the procedural table: repeated rows (saturation) and zero-range columns.
+TEST(ProceduralTableStability, DistinctRowsRepeatWithTheirJitterAndConstantColumnsHaveZeroRange) {
+  const Dataset plain = make_procedural("table:rows=400,dims=4,seed=3", {}, "test");
+  const Dataset repeated = make_procedural("table:rows=400,dims=4,seed=3,distinct=50,jitter=0.001,constant=1", {}, "test");
+  const Table& p = *plain.table();
+  const Table& t = *repeated.table();
+  double max_jitter = 0;
+  bool some_jitter = false;
+  for (std::size_t r = 0; r < 400; ++r) {
+    const std::size_t source = r % 50;
+    for (int k = 0; k < 3; ++k) {
+      const double d = t.columns[std::size_t(k)].values[r] - p.columns[std::size_t(k)].values[source];
+      if (r < 50) EXPECT_EQ(d, 0.0) << "row " << r << " is its own source";
+      max_jitter = std::max(max_jitter, std::abs(d));
+      some_jitter |= d != 0;
+    }
+    EXPECT_EQ(t.columns[3].values[r], ProceduralTable::kConstantValue);
+  }
+  EXPECT_LE(max_jitter, 0.0005);  // jitter * |u - 1/2| <= jitter / 2
+  EXPECT_TRUE(some_jitter);
+  EXPECT_THAT(input_error([] { make_procedural("table:dims=3,constant=4", {}, ""); }), HasSubstr("constant"));
+}

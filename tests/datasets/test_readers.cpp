@@ -4,6 +4,7 @@
 #include "tests/common/input_error.h"
 #include "datasets/readers.h"
 #include "datasets/registry.h"
+#include "tests/common/test_files.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -26,23 +27,12 @@
 namespace fcv {
 namespace {
 
+using testing_files::write_file;
+
 namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-// A fresh folder per test under the build's test temp dir.
-fs::path temp_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(FCV_TEST_TMP) / "readers" / (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-void write_file(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-}
 
 std::string nhdr(const std::string& type, const std::string& sizes, const std::string& data_file, const std::string& extra = "") {
   return "NRRD0004\ntype: " + type + "\ndimension: 3\nsizes: " + sizes + "\nspacings: 1 1 1\nendian: little\nencoding: raw\n" + extra +
@@ -50,7 +40,7 @@ std::string nhdr(const std::string& type, const std::string& sizes, const std::s
 }
 
 TEST(NrrdReader, ReadsSizesSpacingOriginAndValues) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   std::string raw;
   for (int i = 0; i < 24; ++i) {
     const std::int16_t v = std::int16_t(i * 100 - 1000);
@@ -74,7 +64,7 @@ TEST(NrrdReader, ReadsSizesSpacingOriginAndValues) {
 // gzip-encoded data (the file compressed by the system's gzip, as unu would write it): the
 // values come back, and a truncated stream is an error naming the file.
 TEST(NrrdReader, GzipEncodingAndTruncatedStream) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   std::string raw;
   for (int i = 0; i < 60; ++i) raw.push_back(char(i * 3));
   write_file(dir / "g.raw", raw);
@@ -93,7 +83,7 @@ TEST(NrrdReader, GzipEncodingAndTruncatedStream) {
 }
 
 TEST(NrrdReader, BigEndianAndByteSkip) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   std::string raw = "HEAD";
   for (int i = 0; i < 8; ++i) raw += std::string{char(0), char(i)};  // big-endian uint16 i
   write_file(dir / "b.raw", raw);
@@ -103,14 +93,14 @@ TEST(NrrdReader, BigEndianAndByteSkip) {
 }
 
 TEST(NrrdReader, AttachedData) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   write_file(dir / "a.nrrd", "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n" + std::string("\1\2\3\4\5\6\7\10"));
   const Volume v = std::get<Volume>(read_nrrd(dir / "a.nrrd"));
   EXPECT_EQ(v.values, (std::vector<float>{1, 2, 3, 4, 5, 6, 7, 8}));
 }
 
 TEST(NrrdReader, ErrorsNameTheFileAndField) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   write_file(dir / "d.raw", std::string(8, '\1'));
   auto error_for = [&](const std::string& header) {
     write_file(dir / "h.nhdr", header);
@@ -137,7 +127,7 @@ TEST(NrrdReader, ErrorsNameTheFileAndField) {
 }
 
 TEST(NrrdReader, RawSizeMustMatchExactly) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   write_file(dir / "v.nhdr", nhdr("uint16", "4 4 4", "v.raw"));
   write_file(dir / "v.raw", std::string(127, '\0'));
   EXPECT_THAT(input_error([&] { read_nrrd(dir / "v.nhdr"); }),
@@ -148,7 +138,7 @@ TEST(NrrdReader, RawSizeMustMatchExactly) {
 }
 
 TEST(NrrdReader, NanAndInfAreCountedAndLocated) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   std::vector<float> values(2 * 3 * 4, 1.0f);
   values[7] = std::numeric_limits<float>::quiet_NaN();  // (1, 0, 1)
   values[20] = std::numeric_limits<float>::infinity();
@@ -159,7 +149,7 @@ TEST(NrrdReader, NanAndInfAreCountedAndLocated) {
 }
 
 TEST(NrrdReader, LabelsMustBeIntegers) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   const std::vector<float> values = {0, 1, 2, 3, 4, 5, 6, 2.5f};
   write_file(dir / "l.raw", std::string(reinterpret_cast<const char*>(values.data()), values.size() * 4));
   write_file(dir / "l.nhdr", nhdr("float", "2 2 2", "l.raw"));
@@ -167,7 +157,7 @@ TEST(NrrdReader, LabelsMustBeIntegers) {
 }
 
 TEST(MetaImageReader, TruncatedRawIsAnError) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   write_file(dir / "m.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_USHORT\nElementDataFile = m.raw\n");
   write_file(dir / "m.raw", std::string(100, '\0'));
   EXPECT_THAT(input_error([&] { read_metaimage(dir / "m.mhd"); }),
@@ -179,7 +169,7 @@ TEST(MetaImageReader, TruncatedRawIsAnError) {
 }
 
 TEST(MetaImageReader, ZlibDataAreDecompressedWholeAndChecked) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   std::vector<std::uint16_t> samples(64);
   for (std::size_t i = 0; i < samples.size(); ++i) samples[i] = std::uint16_t(1000 + i);
   vtkNew<vtkZLibDataCompressor> zlib;
@@ -199,7 +189,7 @@ TEST(MetaImageReader, ZlibDataAreDecompressedWholeAndChecked) {
 }
 
 TEST(VtkLegacyReader, OutOfRangePointIndexIsAnError) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   write_file(dir / "bad.vtk",
              "# vtk DataFile Version 2.0\nbad tetra\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
              "CELLS 1 5\n4 0 1 2 7\nCELL_TYPES 1\n10\n");
@@ -208,7 +198,7 @@ TEST(VtkLegacyReader, OutOfRangePointIndexIsAnError) {
 }
 
 TEST(VtkLegacyReader, GarbageIsAnErrorNamingTheFile) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   write_file(dir / "junk.vtk", "this is not vtk\n");
   EXPECT_THAT(input_error([&] { read_vtk_legacy(dir / "junk.vtk"); }), AllOf(HasSubstr((dir / "junk.vtk").string()), HasSubstr("line 1")));
   write_file(dir / "cut.vtk", "# vtk DataFile Version 2.0\ncut\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0\n1 0\n");
@@ -216,7 +206,7 @@ TEST(VtkLegacyReader, GarbageIsAnErrorNamingTheFile) {
 }
 
 TEST(CsvReader, TypesQuotesAndMissing) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   write_file(dir / "t.csv", "name,x,y\r\n\"a, b\",1,2.5\r\n\"say \"\"hi\"\"\",-3,\r\nc,1e3,4\r\n");
   EXPECT_THAT(input_error([&] { read_csv(dir / "t.csv"); }), AllOf(HasSubstr("line 3"), HasSubstr("'y'"), HasSubstr("empty")));
   const Table t = read_csv(dir / "t.csv", {"x"}, EmptyField::Missing);
@@ -230,14 +220,14 @@ TEST(CsvReader, TypesQuotesAndMissing) {
 }
 
 TEST(CsvReader, RaggedRowNamesTheLine) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   write_file(dir / "r.csv", "a,b,c\n1,2,3\n4,5\n6,7,8\n");
   EXPECT_THAT(input_error([&] { read_csv(dir / "r.csv"); }),
               AllOf(HasSubstr((dir / "r.csv").string()), HasSubstr("line 3"), HasSubstr("2 fields"), HasSubstr("3")));
 }
 
 TEST(CsvReader, NonNumericValueInDeclaredNumericColumn) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   write_file(dir / "n.csv", "a,b\n1,2\n3,oops\n");
   EXPECT_FALSE(read_csv(dir / "n.csv").columns[1].numeric);  // undeclared: a text column
   EXPECT_THAT(input_error([&] { read_csv(dir / "n.csv", {"b"}); }),
@@ -246,7 +236,7 @@ TEST(CsvReader, NonNumericValueInDeclaredNumericColumn) {
 }
 
 TEST(Writers, VolumeRoundTripsThroughVtiAndNhdr) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   const Dataset headsq = load_dataset("headsq");
   const Volume& v = *headsq.volume();
   write_vti(v, dir / "headsq.vti");
@@ -275,7 +265,7 @@ TEST(Writers, VolumeRoundTripsThroughVtiAndNhdr) {
 }
 
 TEST(Writers, NonZeroOriginIsKept) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   Volume v;
   v.name = "small";
   v.grid.dims = {2, 2, 2};
@@ -294,7 +284,7 @@ TEST(Writers, NonZeroOriginIsKept) {
 }
 
 TEST(Writers, LabelsRoundTrip) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   const Dataset labels = load_dataset("mri-t1-labels");
   write_vti(*labels.label_volume(), dir / "l.vti");
   write_nhdr(*labels.label_volume(), dir / "l.nhdr");
@@ -306,7 +296,7 @@ TEST(Writers, LabelsRoundTrip) {
 }
 
 TEST(Writers, MeshesRoundTrip) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   const Dataset bluntfin = load_dataset("bluntfin");
   write_vts(*bluntfin.mesh(), dir / "b.vts");
   write_vtu(*bluntfin.mesh(), dir / "b.vtu");
@@ -330,7 +320,7 @@ TEST(Writers, MeshesRoundTrip) {
 }
 
 TEST(Writers, TableRoundTrip) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   const Dataset cars = load_dataset("cars");
   write_csv(*cars.table(), dir / "c.csv");
   const Table back = read_csv(dir / "c.csv", {}, EmptyField::Missing);
@@ -348,7 +338,7 @@ TEST(Writers, TableRoundTrip) {
 }
 
 TEST(Writers, WrongExtensionForTheKindOfData) {
-  const fs::path dir = temp_dir();
+  const fs::path dir = testing_files::fresh_test_dir("readers");
   const Dataset cars = load_dataset("cars");
   EXPECT_THAT(input_error([&] { write_data_file(cars, dir / "c.vti"); }), AllOf(HasSubstr("table"), HasSubstr(".csv")));
   const Dataset neghip = load_dataset("neghip");

@@ -258,7 +258,7 @@ TEST(ProceduralTable, ChainAndParameters) {
     EXPECT_DOUBLE_EQ(t.columns[1].values[r], 0.75 * t.columns[0].values[r] + 0.25 * p.uniform(1, r));
     EXPECT_DOUBLE_EQ(t.columns[2].values[r], 1 - (0.75 * t.columns[1].values[r] + 0.25 * p.uniform(2, r)));
   }
-  EXPECT_EQ(ds.name, "table:rows=1000,dims=4,mix=0.25,seed=1,nan=0,text=1");
+  EXPECT_EQ(ds.name, "table:rows=1000,dims=4,mix=0.25,seed=1,nan=0,text=1,distinct=0,jitter=0,constant=0");
   EXPECT_THROW(make_procedural("table:rows=0", {}, "test"), InputError);
   EXPECT_THROW(make_procedural("table:dim=3", {}, "test"), InputError);
   EXPECT_THROW(make_procedural("table:mix=2", {}, "test"), InputError);
