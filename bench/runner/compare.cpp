@@ -70,6 +70,15 @@ double machine_factor(const std::map<std::string, const json*>& base_refs, const
 
 // Counters whose value depends on the build and CPU (bench/runner/instructions.h).
 bool machine_dependent(const std::string& counter) { return counter == "instructions"; }
+bool counter_ends_with(const std::string& s, const char* tail) {
+  const std::string t = tail;
+  return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
+}
+// Rates and times in the counters (kernel_ms, kernel_gaussians_per_s, kernel_gflop_per_s_per_core):
+// measurements, not work.
+bool rate_counter(const std::string& counter) {
+  return counter_ends_with(counter, "_per_s") || counter_ends_with(counter, "_per_s_per_core") || counter_ends_with(counter, "_ms");
+}
 
 // The time verdicts of a pair (both records measured).
 void compare_time(ComparisonRow& row, const json& base, const json& now, const json* base_ref, const json* now_ref,
@@ -103,7 +112,7 @@ void compare_work(ComparisonRow& row, const json& base, const json& now, bool sa
   if (!base.contains("counters") || !base["counters"].is_object()) return;
   const json counters = now.contains("counters") && now["counters"].is_object() ? now["counters"] : json::object();
   for (auto it = base["counters"].begin(); it != base["counters"].end(); ++it) {
-    if (!same_machine && machine_dependent(it.key())) continue;
+    if ((!same_machine && machine_dependent(it.key())) || rate_counter(it.key())) continue;
     if (!it.value().is_number() || it.value().get<double>() <= 0) continue;
     const auto& n = counters.value(it.key(), json());
     if (!n.is_number()) {
@@ -172,6 +181,12 @@ ComparisonRow compare_pair(const json& base, const json& now, const json* base_r
     return row;
   }
   if (failed(base)) row.note = "fixed";
+  const std::string path_change = code_path_change(base, now);
+  if (!path_change.empty()) {
+    if (t.allow_cpu_change) row.note = "time not judged: code path " + path_change;
+    else row.regressions.push_back("code path changed: " + path_change + " (times not judged; --allow-cpu-change)");
+    same_machine = false;  // neither times nor instruction counts of two code paths are comparable
+  }
   if (same_machine) {
     compare_time(row, base, now, base_ref, now_ref, machine, t);
   } else {
@@ -187,8 +202,8 @@ ComparisonRow compare_pair(const json& base, const json& now, const json* base_r
 }
 
 std::string machine_refusal(const std::string& difference) {
-  return difference + ": times (and instruction counts) of different machines are not comparable; "
-                      "pass --ignore-machine to judge work counters, errors and budgets only";
+  return difference + ": times (and instruction counts) of different CPUs are not comparable; "
+                      "pass --allow-cpu-change to judge work counters, errors and budgets only";
 }
 
 }  // namespace
@@ -234,11 +249,17 @@ double error_growth(const ErrorMetric& m, double before, double after) {
   return num / std::max(den, kTiny);
 }
 
+std::string code_path_change(const json& base, const json& now) {
+  const std::string a = text_of(base, "code_path"), b = text_of(now, "code_path");
+  if (a.empty() || b.empty() || a == b || !text_of(now, "fallback").empty()) return "";
+  return "'" + a + "' -> '" + b + "'";
+}
+
 std::string machine_difference(const json& baseline, const json& results) {
   const json& a = baseline.contains("machine") ? baseline["machine"] : json();
   const json& b = results.contains("machine") ? results["machine"] : json();
   if (!a.is_object() || !b.is_object()) return "";
-  for (const char* k : {"cpu", "hardware_threads"})
+  for (const char* k : {"cpu", "cpu_vendor", "cpu_family", "cpu_model", "vector_isa", "hardware_threads"})
     if (a.contains(k) && b.contains(k) && a[k] != b[k])
       return std::string("machine.") + k + ": " + a[k].dump() + " in the baseline, " + b[k].dump() + " in the results";
   return "";
@@ -247,7 +268,7 @@ std::string machine_difference(const json& baseline, const json& results) {
 Comparison compare_results(const json& baseline, const json& results, const CompareThresholds& t) {
   Comparison c;
   c.machine_difference = machine_difference(baseline, results);
-  if (!c.machine_difference.empty() && !t.ignore_machine) throw InputError(machine_refusal(c.machine_difference));
+  if (!c.machine_difference.empty() && !t.allow_cpu_change) throw InputError(machine_refusal(c.machine_difference));
   const bool same_machine = c.machine_difference.empty();
   std::map<Key, const json*> now_by_key;
   for (const auto& r : results.at("records")) now_by_key.emplace(key_of(r), &r);
@@ -306,7 +327,7 @@ std::string format_comparison(const Comparison& c, const CompareThresholds& t) {
   }
   std::string out;
   if (!c.machine_difference.empty())
-    out += "WARNING: " + c.machine_difference + ": times and instruction counts are not judged (--ignore-machine)\n";
+    out += "WARNING: " + c.machine_difference + ": times and instruction counts are not judged (--allow-cpu-change)\n";
   auto line = [&](const std::vector<std::string>& row) {
     for (std::size_t k = 0; k < row.size(); ++k) {
       std::string cell = row[k];

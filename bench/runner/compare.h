@@ -15,9 +15,15 @@
 //    files without those fields: psnr_db for images, rms_rel for fields. A non-finite or null
 //    error value in the new file is a regression;
 //  - budget, failure, fallback: within budget before and not now; failed now; fell back now.
-// Times of two machines (machine.cpu or machine.hardware_threads differ) are not comparable:
-// compare_results refuses them unless ignore_machine, which judges all but time and
-// instruction counts.
+// Times of two machines (machine.cpu, cpu_family, cpu_model, vector_isa or hardware_threads
+// differ; a field is compared when both files have it) are not comparable: compare_results
+// refuses them unless allow_cpu_change (`--allow-cpu-change`; `--ignore-machine` is its old
+// name), which judges all but time and instruction counts. Likewise a pair whose records ran
+// different code paths ("code_path" of both, e.g. "cpu: avx2+fma, 16 lanes" and "cpu: scalar,
+// 16 lanes" or "opencl: <device>"; not when the new record fell back, which is judged as a
+// fallback) is a regression ("code path changed") unless allow_cpu_change, and its times and
+// instruction counts are not judged either way. Counters that are rates or times (names ending
+// in "_per_s", "_per_s_per_core" or "_ms") are measurements, not work, and are not judged.
 #pragma once
 #include <nlohmann/json.hpp>
 
@@ -32,7 +38,7 @@ struct CompareThresholds {
   double max_abs_slowdown = 2.0;  // ratio of minima at or above which it regressed, whatever the references did
   double max_work_growth = 1.1;   // work counter ratio at or above which it regressed
   double max_error_growth = 1.25; // error factor at or above which it regressed (1.25 = 1.9 dB PSNR)
-  bool ignore_machine = false;    // judge files of two machines on work (not instructions), error and budget only
+  bool allow_cpu_change = false;  // judge files of two CPUs (or pairs of two code paths) on work (not instructions), error and budget only
 };
 
 // How the record describes an error metric (the record's "metrics"[name]), or the guess for old files.
@@ -57,7 +63,7 @@ struct ComparisonRow {
   std::string error_unit;                   // its unit ("dB", "")
   std::optional<double> base_error, new_error;
   std::vector<std::string> regressions;     // why this row regressed; empty = fine
-  std::string note;                         // "new", "fixed", "both failed"
+  std::string note;                         // "new", "fixed", "both failed", "time not judged: code path ..."
 };
 
 struct Comparison {
@@ -69,7 +75,11 @@ struct Comparison {
 // Why the two files' machines differ ("machine.cpu: 'A' in the baseline, 'B' in the results"); empty when they do not.
 std::string machine_difference(const nlohmann::json& baseline, const nlohmann::json& results);
 
-// InputError when the machines differ and !t.ignore_machine.
+// The code paths of a pair when both records name one, they differ and the new record did not fall
+// back ("'A' -> 'B'"); empty otherwise.
+std::string code_path_change(const nlohmann::json& base_record, const nlohmann::json& new_record);
+
+// InputError when the machines differ and !t.allow_cpu_change.
 Comparison compare_results(const nlohmann::json& baseline, const nlohmann::json& results, const CompareThresholds& t);
 // A fixed-width text table, one row per pair, then a summary line.
 std::string format_comparison(const Comparison& c, const CompareThresholds& t);

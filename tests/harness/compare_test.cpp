@@ -325,10 +325,78 @@ TEST(Compare, DifferentCpusAreRefused) {
   EXPECT_EQ(rc, 2) << out;
   EXPECT_NE(out.find("machine.cpu: \"Test CPU 9000\" in the baseline, \"Other CPU 1000\" in the results"), std::string::npos) << out;
   EXPECT_NE(out.find("new.json"), std::string::npos) << out;
-  EXPECT_NE(input_error([&] { compare_results(read_json(kFixture), changed, {}); }).find("--ignore-machine"), std::string::npos);
+  EXPECT_NE(input_error([&] { compare_results(read_json(kFixture), changed, {}); }).find("--allow-cpu-change"), std::string::npos);
 }
 
+// Same model name ("AMD EPYC" on Zen 3 and Zen 4 alike), another family/model or vector ISA:
+// another CPU. A field only one file has (old files) is not compared.
+TEST(Compare, AnotherFamilyModelOrIsaUnderOneNameIsAnotherCpu) {
+  auto base = read_json(kFixture);
+  base["machine"]["cpu_family"] = 25;
+  base["machine"]["cpu_model"] = 1;
+  base["machine"]["vector_isa"] = "avx2";
+  EXPECT_TRUE(machine_difference(read_json(kFixture), base).empty());  // the fixture has no such fields
+  for (const char* field : {"cpu_model", "vector_isa"}) {
+    auto changed = base;
+    if (std::string(field) == "cpu_model") changed["machine"]["cpu_model"] = 17;
+    else changed["machine"]["vector_isa"] = "avx512";
+    const std::string why = machine_difference(base, changed);
+    EXPECT_EQ(why.rfind(std::string("machine.") + field + ":", 0), 0u) << why;
+    const std::string refusal = input_error([&] { compare_results(base, changed, {}); });
+    EXPECT_NE(refusal.find(why), std::string::npos) << refusal;
+    EXPECT_NE(refusal.find("--allow-cpu-change"), std::string::npos) << refusal;
+    CompareThresholds allow;
+    allow.allow_cpu_change = true;
+    scale_all_times(changed, 3.0);
+    EXPECT_EQ(compare_results(base, changed, allow).regression_count(), 0u) << field;
+  }
+}
+
+// A pair that ran another code path (the ISA path of octree-cpu) is not timed against the other,
+// and without --allow-cpu-change it is a regression that says why.
+TEST(Compare, AnotherCodePathIsNotTimedAndIsARegressionUnlessAllowed) {
+  auto base = read_json(kFixture);
+  record(base, "blob-rbf", "octree-cpu")["code_path"] = "cpu: avx2+fma, 16 lanes";
+  auto changed = base;
+  record(changed, "blob-rbf", "octree-cpu")["code_path"] = "cpu: scalar, 16 lanes";
+  scale_time(record(changed, "blob-rbf", "octree-cpu"), 4.0);
+  Comparison c = compare_results(base, changed, {});
+  const ComparisonRow& row = row_of(c, "blob-rbf", "octree-cpu");
+  ASSERT_EQ(row.regressions.size(), 1u);
+  EXPECT_EQ(row.regressions[0], "code path changed: 'cpu: avx2+fma, 16 lanes' -> 'cpu: scalar, 16 lanes' (times not judged; --allow-cpu-change)");
+  EXPECT_FALSE(row.raw_slowdown);
+  EXPECT_EQ(c.regression_count(), 1u);
+  CompareThresholds allow;
+  allow.allow_cpu_change = true;
+  c = compare_results(base, changed, allow);
+  EXPECT_EQ(c.regression_count(), 0u);
+  EXPECT_EQ(row_of(c, "blob-rbf", "octree-cpu").note, "time not judged: code path 'cpu: avx2+fma, 16 lanes' -> 'cpu: scalar, 16 lanes'");
+  // Same path: the 4x slowdown is judged.
+  record(changed, "blob-rbf", "octree-cpu")["code_path"] = "cpu: avx2+fma, 16 lanes";
+  EXPECT_EQ(compare_results(base, changed, {}).regression_count(), 1u);
+}
+
+// Rates and times among the counters (a faster kernel has more GFLOP/s) are not work.
+TEST(Compare, RateCountersAreNotWork) {
+  auto base = read_json(kFixture);
+  auto& r = record(base, "blob-rbf", "octree-cpu");
+  r["counters"]["kernel_gflop_per_s_per_core"] = 10.0;
+  r["counters"]["kernel_gaussians_per_s"] = 1e9;
+  r["counters"]["kernel_cpu_ms"] = 5.0;
+  auto changed = base;
+  auto& n = record(changed, "blob-rbf", "octree-cpu");
+  n["counters"]["kernel_gflop_per_s_per_core"] = 40.0;
+  n["counters"]["kernel_gaussians_per_s"] = 4e9;
+  n["counters"]["kernel_cpu_ms"] = 20.0;
+  EXPECT_EQ(compare_results(base, changed, {}).regression_count(), 0u);
+  r["counters"]["rbfs_listed"] = 100.0;
+  n["counters"]["rbfs_listed"] = 200.0;  // a work counter still is
+  EXPECT_EQ(compare_results(base, changed, {}).regression_count(), 1u);
+}
+
+// --allow-cpu-change, under its old name --ignore-machine too.
 TEST(Compare, IgnoringTheMachineJudgesWorkAndErrorButNotTime) {
+ for (const std::string option : {"--allow-cpu-change", "--ignore-machine"}) {
   auto base = read_json(kFixture);
   record(base, "neghip-dvr", "shearwarp")["counters"]["instructions"] = 1.0e8;
   auto changed = base;
@@ -337,7 +405,7 @@ TEST(Compare, IgnoringTheMachineJudgesWorkAndErrorButNotTime) {
   record(changed, "neghip-dvr", "shearwarp")["counters"]["instructions"] = 2.0e8;  // another build: not judged
   record(changed, "tooth-mip", "shearwarp")["counters"]["voxels_processed"] = 1310720 * 2;
   int rc = -1;
-  const auto out = compare_files(changed, "ignore_machine", rc, "--ignore-machine", [&] {
+  const auto out = compare_files(changed, "ignore_machine", rc, option, [&] {
     const auto dir = fresh_dir("compare_ignore_machine_base");
     write_json(dir / "base.json", base);
     return dir / "base.json";
@@ -347,6 +415,7 @@ TEST(Compare, IgnoringTheMachineJudgesWorkAndErrorButNotTime) {
   EXPECT_EQ(verdict_of(out, "tooth-mip", "shearwarp"), "REGRESSION: more work 2.00x (voxels_processed)") << out;
   EXPECT_EQ(verdict_of(out, "neghip-dvr", "shearwarp"), "ok") << out;
   EXPECT_NE(out.find("1 regression "), std::string::npos) << out;
+ }
 }
 
 // ---- against the committed baseline (bench/baselines/quick.json): planted changes only,
