@@ -31,7 +31,7 @@
 //  - rows with a NaN cell are left out whole (`rows_left_out`);
 //  - threads: no setting (chromium and SwiftShader pick their own); results do not depend on --threads.
 // Gives up (InputError, the record fails with the message): density blending; more than 59
-// axes (plotly's limit of 60 dimensions, one is the DOI); more than kMaxRows rows (plotly keeps
+// axes (plotly's limit of 60 dimensions, one is the DOI); more than kPlotlyMaxRows rows (plotly keeps
 // 68 numbers a vertex in JS arrays for each of its 3 line layers: past it the page runs out of
 // heap); a missing node, chromium or peers/plotly/node_modules is a runtime error naming the
 // install step.
@@ -55,8 +55,8 @@
 namespace fcv::parcoords {
 namespace {
 
-constexpr std::size_t kMaxRows = 300'000;
-constexpr std::size_t kMaxAxes = 59;
+constexpr std::size_t kPlotlyMaxRows = 300'000;
+constexpr std::size_t kPlotlyMaxAxes = 59;
 
 std::filesystem::path plotly_dir() { return fcv_root() / "peers" / "plotly"; }
 std::string chromium_path() {
@@ -86,11 +86,11 @@ class PlotlyPeer : public Variant {
     const std::size_t axes = s_.view.axes.size(), rows = s_.table->rows();
     if (st.blend != Blend::Over)
       fail_input(file + ": blend", "the plotly peer draws over blending only (plotly parcoords has no additive \"density\" blend)");
-    if (axes < 2 || axes > kMaxAxes)
-      fail_input(file + ": axes", "the plotly peer draws 2 to " + std::to_string(kMaxAxes) +
+    if (axes < 2 || axes > kPlotlyMaxAxes)
+      fail_input(file + ": axes", "the plotly peer draws 2 to " + std::to_string(kPlotlyMaxAxes) +
                                       " axes (plotly parcoords' 60 dimensions, one holds the DOI), the scene has " + std::to_string(axes));
-    if (rows > kMaxRows)
-      fail_input(file + ": dataset", "the plotly peer gives up above " + std::to_string(kMaxRows) +
+    if (rows > kPlotlyMaxRows)
+      fail_input(file + ": dataset", "the plotly peer gives up above " + std::to_string(kPlotlyMaxRows) +
                                          " rows (plotly's per-vertex arrays outgrow the page's heap), the table has " + std::to_string(rows));
     const auto script = plotly_dir() / "render.js";
     if (!std::filesystem::exists(plotly_dir() / "node_modules" / "puppeteer-core") ||

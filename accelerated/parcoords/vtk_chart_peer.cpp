@@ -20,17 +20,19 @@
 //    (fcv clips each segment to its gap with butt caps), GL rasterization instead of coverage;
 //  - rows with a NaN cell are left out whole (fcv skips only the segments that touch it);
 //    counted as `rows_left_out`;
-//  - layout: vtkChartParallelCoordinates places its axes itself (borders 60, 50, 60, 20 px,
-//    integer steps). The window is made larger by the border difference so that the axis
-//    heights match fcv's Layout, the axes are moved to fcv's exact x positions after the
-//    chart's first layout (the plot reads them every paint), and the image is cropped to fcv's
-//    frame (rows above the window: background);
+//  - layout: vtkChartParallelCoordinates places its axes itself, on every paint (borders 60,
+//    50, 60, 20 px; axis i at 60 + i * floor(span / (n - 1))). The window is made larger by the
+//    border difference, so that the first axis and the axis heights match fcv's Layout, and the
+//    image is cropped to fcv's frame (rows above the window: background). Where fcv's span
+//    (W - 2 padding) is not a multiple of n - 1, VTK's axis i sits up to i px left of fcv's
+//    (fcv rounds each axis to its pixel boundary): the peer scenes (scenes/parcoords/peer_*.json)
+//    pick a padding that makes the step whole;
 //  - axes: vtkAxis lines in the scene's axis colour and width (1 px GL lines), under nothing:
 //    the chart paints them after the lines, as fcv does.
 //  - threads: VTK's chart draws on one thread; the GL rasterizer is llvmpipe, whose thread
 //    count (LP_NUM_THREADS) the child sets from --threads before it opens its window.
 // Gives up (InputError, the record fails with the message): density blending (vtkContext2D has
-// no additive blend), more than kMaxRows rows (each row is one DrawPoly: ~minutes a frame past
+// no additive blend), more than kVtkMaxRows rows (each row is one DrawPoly: ~minutes a frame past
 // it), fewer than 2 axes, line width 0.
 #include "bench/runner/peer_process.h"
 #include "core/error.h"
@@ -59,9 +61,16 @@
 namespace fcv::parcoords {
 namespace {
 
-constexpr std::size_t kMaxRows = 2'000'000;
+constexpr std::size_t kVtkMaxRows = 2'000'000;
 // vtkChartParallelCoordinates::UpdateGeometry: SetBorders(left 60, bottom 50, right 60, top 20).
 constexpr int kBorderLeft = 60, kBorderBottom = 50, kBorderRight = 60, kBorderTop = 20;
+
+// The table column of axis a ("a0", "a1", ...; axes may show one column twice).
+std::string column_name(std::size_t a) {
+  std::string s = "a";
+  s += std::to_string(a);  // (not "a" + to_string: GCC 12's -Wrestrict false positive)
+  return s;
+}
 
 unsigned char byte_of(double v) { return static_cast<unsigned char>(std::clamp(std::lround(v * 255.0), 0L, 255L)); }
 
@@ -80,8 +89,8 @@ class VtkChartPeer : public Variant {
     if (s_.style.blend != Blend::Over)
       fail_input(file + ": blend", "the vtk-chart peer draws over blending only (vtkContext2D has no additive blend for \"density\")");
     if (axes < 2) fail_input(file + ": axes", "the vtk-chart peer needs at least 2 axes, the scene has " + std::to_string(axes));
-    if (rows > kMaxRows)
-      fail_input(file + ": dataset", "the vtk-chart peer gives up above " + std::to_string(kMaxRows) + " rows (one DrawPoly per row), the table has " +
+    if (rows > kVtkMaxRows)
+      fail_input(file + ": dataset", "the vtk-chart peer gives up above " + std::to_string(kVtkMaxRows) + " rows (one DrawPoly per row), the table has " +
                                          std::to_string(rows));
     if (!(s_.style.line_width > 0)) fail_input(file + ": line_width", "the vtk-chart peer draws lines of width > 0");
 
@@ -103,7 +112,7 @@ class VtkChartPeer : public Variant {
     table_ = vtkSmartPointer<vtkTable>::New();
     for (std::size_t a = 0; a < axes; ++a) {
       vtkNew<vtkFloatArray> col;
-      col->SetName(("a" + std::to_string(a)).c_str());
+      col->SetName(column_name(a).c_str());
       col->SetNumberOfTuples(vtkIdType(kept.size()));
       for (std::size_t k = 0; k < kept.size(); ++k) col->SetValue(vtkIdType(k), float(s_.y(a, kept[k])));
       table_->AddColumn(col);
@@ -144,7 +153,7 @@ class VtkChartPeer : public Variant {
     auto* plot = vtkPlotParallelCoordinates::SafeDownCast(chart_->GetPlot(0));
     plot->SetInputData(table_);
     chart_->SetColumnVisibilityAll(false);
-    for (std::size_t a = 0; a < axes; ++a) chart_->SetColumnVisibility(("a" + std::to_string(a)).c_str(), true);
+    for (std::size_t a = 0; a < axes; ++a) chart_->SetColumnVisibility(column_name(a).c_str(), true);
     plot->SetLookupTable(lut);
     plot->SetScalarVisibility(1);
     plot->SelectColorArray("doi");
@@ -166,15 +175,7 @@ class VtkChartPeer : public Variant {
       axis->GetPen()->SetColor(byte_of(st.axis_color[0]), byte_of(st.axis_color[1]), byte_of(st.axis_color[2]), 255);
       axis->GetPen()->SetWidth(float(std::max(st.axis_width, 1e-3)));
     }
-    // First (untimed) frame lays the chart out; then the axes go to fcv's exact positions.
-    view_->GetRenderWindow()->Render();
-    for (std::size_t a = 0; a < axes; ++a) {
-      vtkAxis* axis = chart_->GetAxis(int(a));
-      const float x = float(l.axis_x[a] + offset_x_);
-      axis->SetPoint1(x, axis->GetPoint1()[1]);
-      axis->SetPoint2(x, axis->GetPoint2()[1]);
-    }
-    view_->GetRenderWindow()->Render();
+    view_->GetRenderWindow()->Render();  // untimed: the GL context, shaders, the chart's layout
   }
 
   RenderOutput render() override {

@@ -79,7 +79,7 @@ async function load(file) {
     args: ['--no-sandbox', '--disable-gpu', '--use-gl=swiftshader', '--enable-unsafe-swiftshader', '--disable-dev-shm-usage',
            '--hide-scrollbars', '--force-device-scale-factor=1'],
     defaultViewport: {width: spec.page_width + 1, height: spec.height, deviceScaleFactor: 1},
-    protocolTimeout: 300000,  // a hung page answers with an error, it does not hang fcv
+    protocolTimeout: 900000,  // a hung page answers with an error, it does not hang fcv
   });
   page = await browser.newPage();
   page.on('pageerror', (e) => process.stderr.write('plotly peer page error: ' + oneLine(e) + '\n'));
