@@ -1,6 +1,7 @@
 // Parcoords scenes (parcoords_scene.h; scenes/parcoords/README.md).
 #include "reference/parcoords/parcoords_scene.h"
 
+#include "core/attribute_table.h"
 #include "core/draw2d.h"
 #include "core/error.h"
 #include "core/registry.h"
@@ -29,12 +30,20 @@ ParcoordsScene load_parcoords_scene(const Scene& scene, int threads) {
   const JsonFields f = scene.fields();
   f.warn_unknown({"technique", "dataset", "mode", "image", "reference", "budget", "allow_fallback", "axes", "mapping", "brushes", "doi",
                   "line_width", "blend", "density_gain", "density_bins", "padding", "focus_color", "context_color", "focus_opacity",
-                  "context_opacity", "axis_color", "axis_width", "background", "histogram_bins", "histogram_opacity"});
+                  "context_opacity", "axis_color", "axis_width", "background", "histogram_bins", "histogram_opacity", "attributes"});
   ParcoordsScene s;
   s.mode = TechniqueRegistry::get("parcoords").mode_of(scene.json, scene.file.string()).name;
   s.dataset = load_dataset_cached(scene.dataset);
   s.table = s.dataset->table();
-  if (!s.table) f.fail("dataset", "expected a table data set (e.g. cars, flights-200k, table:rows=...), got a " + std::string(s.dataset->kind()));
+  if (const Mesh* mesh = s.dataset->mesh()) {  // a mesh's point or cell attributes as the table
+    const std::string site = f.choice("attributes", {"points", "cells"}, "cells");
+    s.attribute_table = std::make_shared<const Table>(attribute_table(*mesh, site == "cells" ? AttributeSite::Cells : AttributeSite::Points));
+    s.table = s.attribute_table.get();
+  } else if (f.has("attributes")) {
+    f.fail("attributes", "applies to meshes only; this data set is a " + std::string(s.dataset->kind()));
+  }
+  if (!s.table)
+    f.fail("dataset", "expected a table (e.g. cars, flights-200k, table:rows=...) or a mesh, got a " + std::string(s.dataset->kind()));
   if (s.table->rows() == 0) f.fail("dataset", "the table has no rows");
   s.view = parse_axis_view(f, *s.table);
   if (f.has("brushes")) {

@@ -47,7 +47,8 @@ struct Layout {
 struct ParcoordsScene {
   std::string mode;                               // "render" or "brush"
   std::shared_ptr<const Dataset> dataset;
-  const Table* table = nullptr;
+  const Table* table = nullptr;                   // the data set's table, or attribute_table
+  std::shared_ptr<const Table> attribute_table;   // a mesh's point or cell attributes ("attributes")
   AxisView view;
   BrushSet brushes;                               // empty nodes: no brushes (every DOI 0)
   Style style;
