@@ -5,11 +5,14 @@
 // and centres are relative to the cell's origin (OctreeCell::origin), so that float keeps its
 // precision for the short distances inside a cell.
 //
-// The CPU loop works on GCC/Clang vector types of kBatch floats (one AVX-512 register; the
-// compiler splits them into narrower registers on narrower CPUs): each lane is one fragment with
-// its own accumulator, so no sum is reassociated and no -ffast-math is needed; the result does not
-// depend on the thread count. 2^x is the polynomial below, evaluated the same way in the OpenCL
-// kernels (octree_opencl.cpp gets the coefficients from kExp2Poly through -D options).
+// Each lane is one fragment with its own accumulator, so no sum is reassociated and no
+// -ffast-math is needed; the result does not depend on the thread count. 2^x is the polynomial
+// below, evaluated the same way in the OpenCL kernels (octree_opencl.cpp gets the coefficients from
+// kExp2Poly through -D options). octree-cpu runs one of the ISA paths at the end of this file
+// (intrinsics, chosen at run time); accumulate_gaussians below, on GCC/Clang vector types of kBatch
+// floats, is the generic form the tests and the OpenCL comparison use. (GCC lowers those 64-byte
+// vectors badly without AVX-512, through the stack: 0.36 G Gaussians/s against the AVX2 path's
+// 2.0 G on one Zen 3 core, bench/kernels/rbf_bench.cpp.)
 //
 // Operations per Gaussian (one lane): 3 sub, 1 mul + 2 FMA (‖d‖²), 1 mul (·a), then 2^x:
 // 1 max (clamp), 1 add + 2 sub (rounding), 5 FMA (polynomial), 1 integer shift + add (2^n), 1 mul,
