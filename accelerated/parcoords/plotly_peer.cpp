@@ -14,8 +14,9 @@
 // What plotly is given and what differs from fcv's reference (docs/techniques/parcoords.md "Peers"):
 //  - the values are fcv's normalized axis coordinates (mapping, flip, scale, pan applied by
 //    fcv; every dimension's range [0, 1]), rows in fcv's drawing order;
-//  - colour and opacity model: plotly has two kinds of line. Rows with DOI < 0.5 (by a hidden
-//    extra dimension holding the DOI, constraintrange [0.5, 1]) are its "unselected" lines:
+//  - colour and opacity model: plotly has two kinds of line. Rows with DOI < 0.5 (by one more
+//    dimension holding the DOI, constraintrange [0.5, 1], its axis just past the frame's right
+//    edge: plotly ignores a hidden dimension's constraint) are its "unselected" lines:
 //    the context colour at the context opacity, alpha-blended in row order (the same as fcv's
 //    DOI-0 lines). Rows with DOI >= 0.5 are its selected lines: opaque (no opacity setting),
 //    coloured by the DOI on a two-stop context -> focus colour scale, depth-sorted rather than
@@ -30,6 +31,9 @@
 //    titles, tick labels, ticks, range texts and brush bars hidden (axis_width 0: axes hidden);
 //  - rows with a NaN cell are left out whole (`rows_left_out`);
 //  - threads: no setting (chromium and SwiftShader pick their own); results do not depend on --threads.
+// Measured (docs/techniques/parcoords.md "Peers"): cars at 1024x768 ~0.75 s a frame, 10^5 rows x
+// 12 axes ~6 minutes a frame on 2 busy cores (SwiftShader runs plotly's 64-dimension vertex shader
+// for every line of every gap and layer).
 // Gives up (InputError, the record fails with the message): density blending; more than 59
 // axes (plotly's limit of 60 dimensions, one is the DOI); more than kPlotlyMaxRows rows (plotly keeps
 // 68 numbers a vertex in JS arrays for each of its 3 line layers: past it the page runs out of

@@ -22,8 +22,9 @@
 //
 // What is drawn: one parcoords trace with every dimension's range [0, 1] (fcv's mapping, flips,
 // scales and pans are applied before, in fcv), line.color = the DOI on a two-stop colour scale
-// context -> focus, and a hidden extra dimension holding the DOI with constraintrange
-// [focus_threshold, 1]: rows below it are plotly's "unselected" lines (context colour and
+// context -> focus, and one more dimension holding the DOI with constraintrange
+// [focus_threshold, 1], its axis just past the frame's right edge (the page is widened; plotly
+// ignores the constraint of a hidden dimension): rows below it are plotly's "unselected" lines (context colour and
 // opacity, alpha-blended in row order), rows at or above it its selected lines (opaque, depth
 // sorted, drawn over the unselected ones). Tick labels, axis titles and range texts are hidden;
 // the axis lines are either hidden ("axes": false) or drawn as plotly draws them, restyled to
