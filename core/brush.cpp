@@ -1,4 +1,10 @@
 // The brush language and its evaluator (core/brush.h; TECHNIQUES.md §3, §4).
+// No trapping maths in this file (before every include, so that the inline per-value functions
+// of core/doi.h and core/brush.h compile with it too): lets the compiler if-convert the
+// comparisons of the brush formulas and vectorize the block evaluator's loops. It changes no
+// value (only whether a comparison or division may be evaluated speculatively), so the row-wise
+// reference, also here, and every other file including the headers compute the same bits.
+#pragma GCC optimize("no-trapping-math")
 #include "core/brush.h"
 
 #include "core/error.h"
@@ -13,8 +19,6 @@
 namespace fcv {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string format_number(double x) {
   char buf[32];
@@ -51,12 +55,6 @@ std::array<double, 2> finite_range(const Column& c) {
 }
 
 }  // namespace
-
-double AxisMapping::normalized(double v) const {
-  const double t = hi > lo ? (v - lo) / (hi - lo) : (std::isnan(v) ? v : 0.5);
-  const double tf = flip ? 1.0 - t : t;
-  return 0.5 + (tf - 0.5) * scale + pan;
-}
 
 int AxisView::gap_between(std::size_t a, std::size_t b) const {
   for (std::size_t i = 0; i + 1 < axes.size(); ++i)
@@ -273,8 +271,7 @@ BrushSet parse_brushes(const nlohmann::json& doc, const std::string& file, const
     throw InputError(file + ": brushes: expected {\"brushes\": [brush, ...]}");
   const auto& list = doc.at("brushes");
   if (list.empty()) top.fail("brushes", "expected at least one brush");
-  BrushParser p{file, table, view, list, {}, {}, std::vector<int>(list.size(), -1), std::vector<bool>(list.size(), false)};
-  p.out.file = file;
+  BrushParser p{file, table, view, list, BrushSet{file, {}, {}, -1}, {}, std::vector<int>(list.size(), -1), std::vector<bool>(list.size(), false)};
   for (std::size_t i = 0; i < list.size(); ++i) {
     if (!list[i].is_object()) top.fail("brushes[" + std::to_string(i) + "]", "expected a brush object");
     if (list[i].contains("name") && list[i]["name"].is_string()) {
@@ -304,8 +301,6 @@ BrushSet load_brushes(const std::filesystem::path& path, const Table& table, con
 }
 
 // ---- evaluation
-
-double segment_angle_deg(double y_left, double y_right) { return std::atan(y_right - y_left) * (180.0 / kPi); }
 
 namespace {
 
@@ -345,6 +340,46 @@ double brush_doi_of_row(const BrushSet& b, int node, const Table& table, const A
   }
 }
 
+namespace {
+
+// One leaf over a block of `count` rows from r0, reading the columns directly; the loops are
+// branch-free so that the compiler vectorizes them, and they call the reference's inline
+// per-value functions (leaf_doi's formula split into its steps, value for value the same).
+// Every parameter by value (kept in registers: the loops vectorize).
+void range_block(const double* __restrict x, std::size_t count, double* __restrict v, double lo, double hi, double f) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const double d = smooth_range_brush(x[k], lo, hi, f);
+    v[k] = x[k] != x[k] ? 0.0 : d;
+  }
+}
+
+template <bool kLeftFlip, bool kRightFlip>
+void angular_block(const double* __restrict xl, const double* __restrict xr, std::size_t count, double* __restrict v, double l_lo, double l_hi,
+                   double l_scale, double l_pan, double r_lo, double r_hi, double r_scale, double r_pan, double lo, double hi, double f) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const double theta = segment_angle_deg(axis_normalized(xl[k], l_lo, l_hi, kLeftFlip, l_scale, l_pan),
+                                           axis_normalized(xr[k], r_lo, r_hi, kRightFlip, r_scale, r_pan));
+    const double d = smooth_range_brush(theta, lo, hi, f);
+    v[k] = theta != theta ? 0.0 : d;
+  }
+}
+
+void leaf_block(const BrushNode& n, const Table& table, const AxisView& view, std::size_t r0, std::size_t count, double* v) {
+  if (n.kind == BrushKind::Range) return range_block(table.columns[n.column].values.data() + r0, count, v, n.lo, n.hi, n.falloff);
+  const AxisMapping& l = view.axes[std::size_t(n.gap)];
+  const AxisMapping& r = view.axes[std::size_t(n.gap) + 1];
+  const double* xl = table.columns[l.column].values.data() + r0;
+  const double* xr = table.columns[r.column].values.data() + r0;
+  // the flips as template arguments (constants in the loop)
+  auto run = [&](auto fn) { fn(xl, xr, count, v, l.lo, l.hi, l.scale, l.pan, r.lo, r.hi, r.scale, r.pan, n.lo, n.hi, n.falloff); };
+  if (l.flip && r.flip) run(angular_block<true, true>);
+  else if (l.flip) run(angular_block<true, false>);
+  else if (r.flip) run(angular_block<false, true>);
+  else run(angular_block<false, false>);
+}
+
+}  // namespace
+
 std::vector<double> brush_doi(const BrushSet& b, const Table& table, const AxisView& view, int threads, int node) {
   if (node < 0) node = b.result;
   const std::size_t rows = table.rows();
@@ -355,30 +390,47 @@ std::vector<double> brush_doi(const BrushSet& b, const Table& table, const AxisV
   for (int i = node; i >= 0; --i)
     if (needed[std::size_t(i)])
       for (int c : b.node(i).children) needed[std::size_t(c)] = true;
-  constexpr std::size_t kBlock = 4096;
-  const std::size_t blocks = (rows + kBlock - 1) / kBlock;
-  parallel_for(0, blocks, threads, [&](std::size_t blk) {
-    const std::size_t r0 = blk * kBlock, count = std::min(kBlock, rows - r0);
-    std::vector<std::vector<double>> value(std::size_t(node) + 1);
-    for (int i = 0; i <= node; ++i) {
-      if (!needed[std::size_t(i)]) continue;
-      const BrushNode& n = b.node(i);
-      std::vector<double>& v = value[std::size_t(i)];
-      v.resize(count);
-      if (n.kind == BrushKind::Range || n.kind == BrushKind::Angular) {
-        for (std::size_t k = 0; k < count; ++k) v[k] = leaf_doi(n, table, view, r0 + k);
-      } else if (n.kind == BrushKind::Not) {
-        const auto& c = value[std::size_t(n.children[0])];
-        for (std::size_t k = 0; k < count; ++k) v[k] = fuzzy_not(c[k]);
-      } else {
-        v = value[std::size_t(n.children[0])];
-        for (std::size_t c = 1; c < n.children.size(); ++c) {
-          const auto& w = value[std::size_t(n.children[c])];
-          for (std::size_t k = 0; k < count; ++k) v[k] = combine(n, v[k], w[k]);
+  std::vector<int> slot(std::size_t(node) + 1, -1);  // node -> its block buffer
+  int slots = 0;
+  for (int i = 0; i <= node; ++i)
+    if (needed[std::size_t(i)]) slot[std::size_t(i)] = slots++;
+  constexpr std::size_t kBlock = 512, kChunk = 1 << 16;
+  const std::size_t chunks = (rows + kChunk - 1) / kChunk;
+  parallel_for(0, chunks, threads, [&](std::size_t ch) {
+    std::vector<double> buf(std::size_t(slots) * kBlock);
+    for (std::size_t r0 = ch * kChunk; r0 < std::min(rows, (ch + 1) * kChunk); r0 += kBlock) {
+      const std::size_t count = std::min(kBlock, rows - r0);
+      for (int i = 0; i <= node; ++i) {
+        if (!needed[std::size_t(i)]) continue;
+        const BrushNode& n = b.node(i);
+        double* __restrict v = i == node ? out.data() + r0 : buf.data() + std::size_t(slot[std::size_t(i)]) * kBlock;
+        auto child = [&](std::size_t c) -> const double* {
+          const int ci = n.children[c];
+          return buf.data() + std::size_t(slot[std::size_t(ci)]) * kBlock;
+        };
+        if (n.kind == BrushKind::Range || n.kind == BrushKind::Angular) {
+          leaf_block(n, table, view, r0, count, v);
+        } else if (n.kind == BrushKind::Not) {
+          const double* c = child(0);
+          for (std::size_t k = 0; k < count; ++k) v[k] = fuzzy_not(c[k]);
+        } else {
+          const double* c0 = child(0);
+          if (v != c0) std::copy(c0, c0 + count, v);
+          const bool and_ = n.kind == BrushKind::And, minmax = n.norm == FuzzyNorm::MinMax;
+          for (std::size_t c = 1; c < n.children.size(); ++c) {
+            const double* __restrict w = child(c);
+            if (and_ && minmax)
+              for (std::size_t k = 0; k < count; ++k) v[k] = fuzzy_and(v[k], w[k], FuzzyNorm::MinMax);
+            else if (and_)
+              for (std::size_t k = 0; k < count; ++k) v[k] = fuzzy_and(v[k], w[k], FuzzyNorm::Lukasiewicz);
+            else if (minmax)
+              for (std::size_t k = 0; k < count; ++k) v[k] = fuzzy_or(v[k], w[k], FuzzyNorm::MinMax);
+            else
+              for (std::size_t k = 0; k < count; ++k) v[k] = fuzzy_or(v[k], w[k], FuzzyNorm::Lukasiewicz);
+          }
         }
       }
     }
-    std::copy(value[std::size_t(node)].begin(), value[std::size_t(node)].end(), out.begin() + std::ptrdiff_t(r0));
   });
   return out;
 }

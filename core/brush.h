@@ -44,8 +44,19 @@ struct AxisMapping {
   double lo = 0, hi = 1;   // value range mapped onto the axis
   bool flip = false;
   double scale = 1, pan = 0;
+  // Inline (axis_normalized below): the row-wise reference and the block evaluator share this one formula.
   double normalized(double v) const;
 };
+
+// AxisMapping::normalized with the mapping's fields as arguments (the block evaluator's loops
+// keep them in registers).
+inline double axis_normalized(double v, double lo, double hi, bool flip, double scale, double pan) {
+  const double t_lin = (v - lo) / (hi > lo ? hi - lo : 1.0);  // unconditional: no control flow in a vectorized loop
+  const double t = hi > lo ? t_lin : (v != v ? v : 0.5);
+  const double tf = flip ? 1.0 - t : t;
+  return 0.5 + (tf - 0.5) * scale + pan;
+}
+inline double AxisMapping::normalized(double v) const { return axis_normalized(v, lo, hi, flip, scale, pan); }
 
 enum class AxisRangeMode { MinMax, CommonZero, CommonRange };
 
@@ -99,15 +110,41 @@ BrushSet parse_brushes(const nlohmann::json& doc, const std::string& file, const
                        const std::string& doi = "");
 BrushSet load_brushes(const std::filesystem::path& path, const Table& table, const AxisView& view, const std::string& doi = "");
 
+// Arc tangent in double written with selects only (Cephes atan: the argument reduced to
+// |x| <= 0.66 by atan(x) = pi/2 + atan(-1/x) above tan(3 pi/8) and pi/4 + atan((x-1)/(x+1))
+// above 0.66, then a 4/5 rational approximation; within 2 ulp of std::atan), so that the
+// compiler vectorizes it over a block of rows and the row-wise reference computes the very
+// same bits. NaN stays NaN.
+inline double brush_atan(double x) {
+  constexpr double kT3P8 = 2.41421356237309504880, kPio2 = 1.57079632679489661923, kPio4 = 0.785398163397448309616;
+  constexpr double kMoreBits = 6.123233995736765886130e-17;
+  const double ax = x < 0 ? -x : x;
+  const bool big = ax > kT3P8, mid = !big & (ax > 0.66);
+  const double num = big ? -1.0 : (mid ? ax - 1.0 : ax), den = big ? ax : (mid ? ax + 1.0 : 1.0);
+  const double r = num / den;
+  const double base = big ? kPio2 : (mid ? kPio4 : 0.0), more = big ? kMoreBits : (mid ? 0.5 * kMoreBits : 0.0);
+  const double z = r * r;
+  const double p = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
+                    1.228866684490136173410e2) * z - 6.485021904942025371773e1;
+  const double q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
+                    4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+  const double a = base + ((r * (z * p / q) + r) + more);
+  return x < 0 ? -a : a;
+}
+
 // The segment angle (degrees) between normalized axis coordinates y_left and y_right in the
-// normalized view (gap width 1): atan(y_right - y_left). NaN if either is NaN.
-double segment_angle_deg(double y_left, double y_right);
+// normalized view (gap width 1): atan(y_right - y_left) by brush_atan. NaN if either is NaN.
+inline double segment_angle_deg(double y_left, double y_right) { return brush_atan(y_right - y_left) * (180.0 / 3.14159265358979323846); }
 
 // Reference: the DOI of one row, evaluating the tree recursively in double.
 double brush_doi_of_row(const BrushSet& brushes, int node, const Table& table, const AxisView& view, std::size_t row);
-// The DOI column of `node` (default: the result) over every row: blocks of rows in parallel, the
-// tree evaluated node by node over a block with the same per-value functions as the reference,
-// so the result equals brush_doi_of_row bit for bit, for any thread count.
+// The DOI column of `node` (default: the result) over every row: chunks of rows in parallel;
+// in each chunk, blocks of 512 rows (in L1) with the tree evaluated node by node, one tight
+// loop per node over the block (the leaves read the table's double columns directly, the
+// composites combine their children's blocks; the compiler vectorizes the loops). The same
+// inline per-value functions as the reference (AxisMapping::normalized, segment_angle_deg,
+// smooth_range_brush, fuzzy_and/or/not), so the result equals brush_doi_of_row bit for bit,
+// for any thread count.
 std::vector<double> brush_doi(const BrushSet& brushes, const Table& table, const AxisView& view, int threads, int node = -1);
 
 }  // namespace fcv

@@ -4,13 +4,6 @@
 
 namespace fcv {
 
-double smooth_range_brush(double v, double lo, double hi, double falloff) {
-  if (v >= lo && v <= hi) return 1.0;
-  if (falloff <= 0) return 0.0;
-  const double d = v < lo ? lo - v : v - hi;
-  return d >= falloff ? 0.0 : 1.0 - d / falloff;
-}
-
 template <class Op>
 static DoiField combine(const DoiField& a, const DoiField& b, const char* op, Op f) {
   if (a.values.size() != b.values.size())

@@ -18,8 +18,18 @@ inline double fuzzy_or(double a, double b, FuzzyNorm n) {
 inline double fuzzy_not(double a) { return 1.0 - a; }
 
 // Smooth range brush (thesis ch. 4/5): 1 inside [lo, hi], falling linearly to 0 over
-// `falloff` (absolute value units) outside; falloff 0 gives a sharp brush.
-double smooth_range_brush(double v, double lo, double hi, double falloff);
+// `falloff` (absolute value units) outside; falloff 0 gives a sharp brush. Inline and written
+// with selects only, so that the row-wise reference and the vectorized block evaluator
+// (core/brush.h brush_doi) compile the one formula (the distance outside is lo - v below the
+// range, v - hi above it: max of the two, since lo <= hi).
+inline double smooth_range_brush(double v, double lo, double hi, double falloff) {
+  // bitwise & and an unconditional division (by 1 when there is no falloff): no control flow
+  const bool inside = (v >= lo) & (v <= hi);
+  const double d = std::max(lo - v, v - hi);
+  const double ramp = 1.0 - d / (falloff > 0 ? falloff : 1.0);
+  const bool on_ramp = (falloff > 0) & (d < falloff);
+  return inside ? 1.0 : (on_ramp ? ramp : 0.0);
+}
 
 // A DOI value per data item, with the name of the brush that produced it.
 struct DoiField {
