@@ -1,14 +1,14 @@
 // Variant "progressive" of technique "parcoords" (render mode): progressive rendering
 // (TECHNIQUES.md §4: a fast preview, then the high-quality image), both in one timed frame.
-//  - preview: a strided subsample of the rows, every S-th with S = max(1, rows / 32768) (over:
+//  - preview: a strided subsample of the rows, every S-th with S = max(1, rows / 16384) (over:
 //    of the drawing order), drawn as a cheap frame: density scenes by the aggregated density
-//    frame (density_engine.h) with weights x S and 4-pixel bins (at least height / 192),
+//    frame (density_engine.h) with weights x S and 6-pixel bins (at least height / 128),
 //    over scenes by the scanline (frame_tiles.h scanline_tile);
 //  - final: the quality image: density scenes as the `density-bins` variant, over scenes as the
 //    `scanline` variant (bit for bit).
 // RenderOutput::image is the final image. Counters: preview_ms (wall time from the start of the
 // frame to the finished preview image), preview_rows, preview_psnr_db (the preview against the
-// final image, core/metrics.h), final_ms (the whole frame). Images do not depend on the thread
+// final image, RGB PSNR as core/metrics.h), final_ms (the whole frame). Images do not depend on the thread
 // count (those of the engines used).
 #include "accelerated/parcoords/density_engine.h"
 #include "accelerated/parcoords/frame_tiles.h"
@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 
 namespace fcv::parcoords {
@@ -25,7 +26,19 @@ namespace fcv::parcoords {
 namespace {
 
 constexpr int kTileColumns = 64;
-constexpr std::size_t kPreviewRows = 32768;
+
+// PSNR of b against a over the RGB channels (the frames are opaque), 20 log10(1 / rmse): the
+// image kind's primary metric without its SSIM, which would cost more than the preview.
+double rgb_psnr(const Image& a, const Image& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); i += 4)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double d = double(a.pixels[i + k]) - double(b.pixels[i + k]);
+      s += d * d;
+    }
+  return psnr_from_rmse(std::sqrt(s / double(3 * (a.pixels.size() / 4))));
+}
+constexpr std::size_t kPreviewRows = 16384;
 
 class ParcoordsProgressive : public Variant {
  public:
@@ -55,7 +68,7 @@ class ParcoordsProgressive : public Variant {
     if (density) {
       const auto ys = axis_pixel_heights(s_, step_, threads_);
       std::vector<float> acc(std::size_t(l.width) * std::size_t(l.height) * 2, 0.0f);
-      const float coarse = std::max(4.0f, float(l.height) / 192.0f);
+      const float coarse = std::max(6.0f, float(l.height) / 128.0f);
       preview_rows = double(ys[0].size());
       draw_density(s_, ys, rows_, step_, float(step_), coarse, {}, acc, threads_);
       preview = density_image(s_, acc);
@@ -81,8 +94,7 @@ class ParcoordsProgressive : public Variant {
     out.counters["preview_ms"] = preview_ms;
     out.counters["final_ms"] = final_ms;
     out.counters["preview_rows"] = preview_rows;
-    const double p = compare_images(out.image, preview).psnr_db;
-    out.counters["preview_psnr_db"] = std::min(p, 999.0);
+    out.counters["preview_psnr_db"] = std::min(rgb_psnr(out.image, preview), 999.0);
     out.counters["gap_rasterizations"] = l.gaps();
     return out;
   }

@@ -179,7 +179,7 @@ TEST(ParcoordsAccel, ProgressivePreviewThenTheQualityImage) {
   d["density_gain"] = 0.3;
   const auto pd = render("progressive", d, 2);
   EXPECT_TRUE(same_pixels(pd.image, render("density-bins", d, 1).image));
-  EXPECT_EQ(pd.counters.at("preview_rows"), 35000);  // every 2nd row
+  EXPECT_EQ(pd.counters.at("preview_rows"), 17500);  // every 4th row
   EXPECT_GT(pd.counters.at("preview_psnr_db"), 20);
   EXPECT_LT(pd.counters.at("preview_psnr_db"), 999);
   EXPECT_GE(pd.counters.at("preview_ms"), 0);
