@@ -28,6 +28,11 @@ option(FCV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FCV_BUILD_BENCH "Build the Google Benchmark suites" ON)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12 warns -Wrestrict inside std::string's operator+ ("literal" + std::string&&) at -O2 and
+# above, a false positive fixed in GCC 13 (GCC bug 105329); nothing of fcv's is involved.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(FCV_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -18,6 +18,13 @@ class CheckFailed : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A peer whose program is not installed here (a browser, node modules): `fcv run` records the
+// message (which names the install step) as the variant's failure; tests of that peer skip.
+class PeerUnavailable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Throws InputError("<where>: <what>").
 [[noreturn]] void fail_input(const std::string& where, const std::string& what);
 

@@ -5,7 +5,9 @@
 # leaves out the slowest cases and the VTK peers' child processes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
+# The browser peer (chromium, ~2 minutes to install) is left out of the test run unless asked
+# for (FCV_BROWSER_PEER=1): its tests then skip, saying so; the main job installs it.
+FCV_BROWSER_PEER="${FCV_BROWSER_PEER:-0}" bash scripts/install-deps.sh
 export OMP_WAIT_POLICY=passive
 bash scripts/build.sh release
 ctest --preset release

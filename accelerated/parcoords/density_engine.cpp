@@ -11,7 +11,6 @@ namespace fcv::parcoords {
 
 namespace {
 
-constexpr int kTileColumns = 64;
 constexpr std::size_t kHeightBlock = 1 << 15;
 constexpr std::size_t kPass = 256;  // bins whose positions are computed (vectorized) before their deposits
 

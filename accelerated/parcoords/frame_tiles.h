@@ -15,6 +15,10 @@ struct Tile {
   int x0 = 0, x1 = 0;  // pixel columns [x0, x1)
 };
 
+// The tile width the fast variants split gaps into: wide enough to amortize a row's setup, narrow
+// enough for a tile's accumulator rows to stay in cache and for two threads to share a gap.
+constexpr int kTileColumns = 64;
+
 // Every gap's columns in chunks of at most `chunk` columns, left to right.
 std::vector<Tile> frame_tiles(const Layout& l, int chunk);
 

@@ -27,7 +27,6 @@ namespace fcv::parcoords {
 
 namespace {
 
-constexpr int kTileColumns = 64;
 
 std::vector<std::size_t> frame_order(const ParcoordsScene& s, const std::vector<double>& doi) {
   if (s.style.blend == Blend::Over) return drawing_order(doi);

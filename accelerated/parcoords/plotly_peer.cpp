@@ -99,10 +99,10 @@ class PlotlyPeer : public Variant {
     const auto script = plotly_dir() / "render.js";
     if (!std::filesystem::exists(plotly_dir() / "node_modules" / "puppeteer-core") ||
         !std::filesystem::exists(plotly_dir() / "node_modules" / "plotly.js-dist-min"))
-      throw std::runtime_error("the plotly peer needs its node modules: run `npm ci` in " + plotly_dir().string() +
+      throw PeerUnavailable("the plotly peer needs its node modules: run `npm ci` in " + plotly_dir().string() +
                                " (scripts/install-deps.sh does, unless FCV_BROWSER_PEER=0)");
     if (!std::filesystem::exists(chromium_path()))
-      throw std::runtime_error("the plotly peer needs chromium at " + chromium_path() +
+      throw PeerUnavailable("the plotly peer needs chromium at " + chromium_path() +
                                " (apt-get install chromium; scripts/install-deps.sh does, unless FCV_BROWSER_PEER=0)");
 
     doi_ = scene_doi(s_, settings.threads);

@@ -25,7 +25,6 @@ namespace fcv::parcoords {
 
 namespace {
 
-constexpr int kTileColumns = 64;
 
 // PSNR of b against a over the RGB channels (the frames are opaque), 20 log10(1 / rmse): the
 // image kind's primary metric without its SSIM, which would cost more than the preview.

@@ -14,7 +14,6 @@ namespace fcv::parcoords {
 
 namespace {
 
-constexpr int kTileColumns = 64;
 
 class ParcoordsScanline : public Variant {
  public:

@@ -29,7 +29,8 @@ TechniqueInfo parcoords_technique() {
   t.description = "parallel coordinates with angular, smooth and composite brushes: DOI-driven anti-aliased polylines, over or density blending";
   t.chapter = "thesis ch. 5; TECHNIQUES.md §4";
   t.modes = {{"render", {"image"}, "reference"}, {"brush", {"rows"}, "reference"}};
-  t.report_counters = {"segments_drawn", "pixels_touched", "gap_rasterizations", "bins_drawn", "nan_segments_skipped", "rows"};
+  t.report_counters = {"segments_drawn", "pixels_touched", "gap_rasterizations", "bins_drawn", "nan_segments_skipped", "rows",
+                       "preview_ms", "preview_psnr_db"};
   // Budgets. render: 30 dB against the exact coverage (the float scanline's one-pixel falloff
   // measures 36-44 dB on these cases, the density bins' endpoint quantization to one bin per
   // pixel row ~36 dB); a blank image scores below 20 dB (the conformance test's negative control
@@ -41,7 +42,9 @@ TechniqueInfo parcoords_technique() {
   nlohmann::json brush_scene = cars_scene("over");
   brush_scene["mode"] = "brush";
   t.conformance = {
-      {"cars-over", cars_scene("over"), {{"psnr_db_min", 30}}, {}, {}},
+      // The peers draw aliased one-pixel GL lines with their own opacity model (docs/techniques/
+      // parcoords.md "Peers"): measured 13.1 dB (vtk-chart) and 14.1 dB (plotly), a blank frame 7.8 dB.
+      {"cars-over", cars_scene("over"), {{"psnr_db_min", 30}}, {}, {{"vtk-chart", {{"psnr_db_min", 11}}}, {"plotly", {{"psnr_db_min", 12}}}}},
       {"cars-density", cars_scene("density"), {{"psnr_db_min", 30}}, {}, {}},
       {"table-nan-density", nan_table, {{"psnr_db_min", 30}}, {}, {}},
       {"cars-brush", brush_scene, {{"max_abs_max", 1e-12}}, {}, {}},

@@ -4,6 +4,7 @@ values, and Google Benchmark tables; into a fresh folder that then replaces --ou
 
 Exit status: 0 done, 2 bad input, 3 matplotlib missing."""
 import argparse
+import os
 import sys
 
 from .document import Report, replace_folder
@@ -16,9 +17,10 @@ class Context:
     """What every section may read: the results document, the technique descriptors, the styles
     that give a variant the same marker and colour in every chart."""
 
-    def __init__(self, doc, style):
+    def __init__(self, doc, style, images_dir=None):
         self.doc = doc
         self.style = style
+        self.images_dir = images_dir  # the pictures `fcv run --images` saved, shown by sections that link them
         self.infos = technique_infos(doc)
 
     def info(self, technique):
@@ -133,11 +135,11 @@ def benchmarks(report, docs):
                      "inner kernels (Google Benchmark)", tex="benchmarks")
 
 
-def write_report(folder, doc, bench_docs):
+def write_report(folder, doc, bench_docs, images_dir=None):
     from . import sections
     from .charts import variant_styles
     report = Report(folder)
-    ctx = Context(doc, variant_styles())
+    ctx = Context(doc, variant_styles(), images_dir)
     header(report, doc)
     for technique, records in group_by(doc["records"], lambda r: r["technique"]):
         sections.find(ctx.section_name(technique)).render(report, ctx, technique, records)
@@ -162,7 +164,9 @@ def main(argv=None):
     try:
         doc = load_results(args.results)
         bench_docs = [load_json(p, "Google Benchmark file") for p in args.bench]
-        replace_folder(args.out, lambda folder: write_report(folder, doc, bench_docs))
+        # the report is built in a fresh folder and then takes --out's place, keeping --out/images
+        images = os.path.join(os.path.abspath(args.out), "images")
+        replace_folder(args.out, lambda folder: write_report(folder, doc, bench_docs, images))
     except ReportError as e:
         sys.stderr.write("fcv_report: %s\n" % e)
         return 2

@@ -49,8 +49,7 @@ class ParcoordsSection(unittest.TestCase):
         from fcv_report.charts import variant_styles
         from fcv_report.document import Report
         report = Report(out)
-        ctx = cli.Context(doc, variant_styles())
-        ctx.images_dir = images
+        ctx = cli.Context(doc, variant_styles(), images)
         parcoords.render(report, ctx, "parcoords", doc["records"])
         report.write_index()
         with open(os.path.join(out, "index.md"), encoding="utf-8") as f:

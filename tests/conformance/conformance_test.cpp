@@ -4,7 +4,8 @@
 // budget against the technique's reference, write no non-finite value, run its own code path, and
 // give the same output with 1 and 2 threads (bit for bit, unless the case states a tolerance for
 // that variant). A variant that rejects a case's scene with InputError (a peer that renders only
-// single-object DVR, say) skips that case, but must pass at least one case of its technique.
+// single-object DVR, say) skips that case, but must pass at least one case of its technique; a peer
+// whose program is not installed (PeerUnavailable: chromium for plotly) skips, saying so.
 // A new variant is tested by registering it; a new technique by naming its cases.
 #include "bench/runner/error_metrics.h"
 #include "core/error.h"
@@ -98,7 +99,12 @@ TEST_P(Conformance, MeetsItsTechniquesCases) {
     const ModeInfo& mode = t.mode_of(scene.json, scene.file.string());
     if (!info.accepts(mode.name)) continue;
     std::string rejected;
-    const auto one = render(technique, variant, scene, 1, &rejected);
+    std::optional<RenderOutput> one;
+    try {
+      one = render(technique, variant, scene, 1, &rejected);
+    } catch (const PeerUnavailable& e) {
+      GTEST_SKIP() << "peer not installed here: " << e.what();
+    }
     if (!one) {
       skipped += "\n  " + c.name + ": " + rejected;
       continue;

@@ -469,7 +469,9 @@ TEST(ProceduralTableStability, DistinctRowsRepeatWithTheirJitterAndConstantColum
     const std::size_t source = r % 50;
     for (int k = 0; k < 3; ++k) {
       const double d = t.columns[std::size_t(k)].values[r] - p.columns[std::size_t(k)].values[source];
-      if (r < 50) EXPECT_EQ(d, 0.0) << "row " << r << " is its own source";
+      if (r < 50) {
+        EXPECT_EQ(d, 0.0) << "row " << r << " is its own source";
+      }
       max_jitter = std::max(max_jitter, std::abs(d));
       some_jitter |= d != 0;
     }

@@ -17,8 +17,6 @@
 namespace fcv::test {
 namespace {
 
-// From the source root, not __FILE__: under ccache's base_dir __FILE__ is relative to the build folder.
-const std::filesystem::path kFixture = std::filesystem::path(FCV_SOURCE_ROOT) / "tests" / "harness" / "fixtures" / "results_fixture.json";
 const std::filesystem::path kBaseline = std::filesystem::path(FCV_SOURCE_ROOT) / "bench" / "baselines" / "quick.json";
 
 nlohmann::json& record(nlohmann::json& results, const std::string& case_name, const std::string& variant) {
@@ -37,7 +35,7 @@ void scale_all_times(nlohmann::json& results, double f) {
 }
 
 std::string compare_files(const nlohmann::json& changed, const std::string& name, int& exit_code, const std::string& extra = "",
-                          const std::filesystem::path& baseline = kFixture) {
+                          const std::filesystem::path& baseline = results_fixture()) {
   const auto dir = fresh_dir("compare_" + name);
   write_json(dir / "new.json", changed);
   const auto r = run_fcv("compare '" + baseline.string() + "' '" + (dir / "new.json").string() + "' " + extra);
@@ -68,14 +66,14 @@ const ComparisonRow& row_of(const Comparison& c, const std::string& case_name, c
 
 TEST(Compare, IdenticalFilesPass) {
   int rc = -1;
-  const auto out = compare_files(read_json(kFixture), "identical", rc);
+  const auto out = compare_files(read_json(results_fixture()), "identical", rc);
   EXPECT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("0 regressions"), std::string::npos) << out;
   EXPECT_NE(out.find("neghip-dvr"), std::string::npos);
 }
 
 TEST(Compare, CatchesAPlantedTwofoldSlowdown) {
-  auto changed = read_json(kFixture);
+  auto changed = read_json(results_fixture());
   scale_time(record(changed, "neghip-dvr", "shearwarp"), 2.0);
   int rc = -1;
   const auto out = compare_files(changed, "slowdown", rc);
@@ -85,7 +83,7 @@ TEST(Compare, CatchesAPlantedTwofoldSlowdown) {
 }
 
 TEST(Compare, ThresholdIsAnOption) {
-  auto changed = read_json(kFixture);
+  auto changed = read_json(results_fixture());
   scale_time(record(changed, "neghip-dvr", "shearwarp"), 2.0);
   int rc = -1;
   auto out = compare_files(changed, "threshold", rc, "--max-slowdown 2.5");
@@ -96,7 +94,7 @@ TEST(Compare, ThresholdIsAnOption) {
 }
 
 TEST(Compare, CatchesAPlantedPsnrDrop) {
-  auto changed = read_json(kFixture);
+  auto changed = read_json(results_fixture());
   record(changed, "head-contour", "shearwarp")["error"]["psnr_db"] = 35.0;  // 41.9 -> 35 dB: RMSE x2.2
   int rc = -1;
   const auto out = compare_files(changed, "psnr", rc);
@@ -106,7 +104,7 @@ TEST(Compare, CatchesAPlantedPsnrDrop) {
 }
 
 TEST(Compare, CatchesANewFailureAndAMissingRecord) {
-  auto changed = read_json(kFixture);
+  auto changed = read_json(results_fixture());
   auto& r = record(changed, "blob-rbf", "octree-cpu");
   r["failed"] = true;
   r["message"] = "boom";
@@ -122,13 +120,13 @@ TEST(Compare, CatchesANewFailureAndAMissingRecord) {
 TEST(Compare, MalformedInputIsExitTwo) {
   const auto dir = fresh_dir("compare_bad");
   write_json(dir / "bad.json", {{"records", {{{"case", "x"}}}}});
-  const auto r = run_fcv("compare '" + kFixture.string() + "' '" + (dir / "bad.json").string() + "'");
+  const auto r = run_fcv("compare '" + results_fixture().string() + "' '" + (dir / "bad.json").string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("bad.json"), std::string::npos) << r.output;
 }
 
 TEST(Compare, AUniformSlowdownBelowTheAbsoluteThresholdIsNotARegression) {
-  const auto base = read_json(kFixture);
+  const auto base = read_json(results_fixture());
   auto changed = base;
   for (auto& r : changed["records"])
     if (r["time_ms"].is_object()) scale_time(r, 1.8);
@@ -142,7 +140,7 @@ TEST(Compare, AUniformSlowdownBelowTheAbsoluteThresholdIsNotARegression) {
 }
 
 TEST(Compare, OnlyTheVariantSlowerIsARegressionEvenWhenTheReferenceGotFaster) {
-  const auto base = read_json(kFixture);
+  const auto base = read_json(results_fixture());
   auto changed = base;
   scale_time(record(changed, "tooth-mip", "reference"), 0.5);
   const Comparison c = compare_results(base, changed, {});
@@ -155,7 +153,7 @@ TEST(Compare, OnlyTheVariantSlowerIsARegressionEvenWhenTheReferenceGotFaster) {
 }
 
 TEST(Compare, MoreWorkIsARegressionWhateverTheTime) {
-  const auto base = read_json(kFixture);
+  const auto base = read_json(results_fixture());
   auto changed = base;
   record(changed, "neghip-dvr", "shearwarp")["counters"]["voxels_processed"] = 98304 * 3;
   const Comparison c = compare_results(base, changed, {});
@@ -166,9 +164,9 @@ TEST(Compare, MoreWorkIsARegressionWhateverTheTime) {
 // ---- a slowdown that hits every record alike (threads lost, a slower sampler)
 
 TEST(Compare, CatchesAUniformTwofoldSlowdownOfEveryRecord) {
-  auto changed = read_json(kFixture);
+  auto changed = read_json(results_fixture());
   scale_all_times(changed, 2.0);  // references included: the relative ratios stay at 1
-  const Comparison c = compare_results(read_json(kFixture), changed, {});
+  const Comparison c = compare_results(read_json(results_fixture()), changed, {});
   std::size_t timed = 0;
   for (const auto& row : c.rows) {
     if (!row.min_slowdown) continue;
@@ -183,11 +181,11 @@ TEST(Compare, CatchesAUniformTwofoldSlowdownOfEveryRecord) {
   // The same files judged with the absolute check set above 2x: nothing (negative control).
   CompareThresholds loose;
   loose.max_abs_slowdown = 2.5;
-  EXPECT_EQ(compare_results(read_json(kFixture), changed, loose).regression_count(), 0u);
+  EXPECT_EQ(compare_results(read_json(results_fixture()), changed, loose).regression_count(), 0u);
 }
 
 TEST(Compare, ThreadsOfTheRecordsAreNamedInASlowdown) {
-  auto base = read_json(kFixture);
+  auto base = read_json(results_fixture());
   for (auto& r : base["records"]) r["threads"] = 2;
   auto changed = base;
   scale_all_times(changed, 2.0);
@@ -199,7 +197,7 @@ TEST(Compare, ThreadsOfTheRecordsAreNamedInASlowdown) {
 // ---- deterministic work: counters and instruction counts
 
 TEST(Compare, CatchesAPlantedInstructionCountGrowth) {
-  auto base = read_json(kFixture);
+  auto base = read_json(results_fixture());
   record(base, "tooth-mip", "shearwarp")["counters"]["instructions"] = 1.0e8;
   auto changed = base;
   record(changed, "tooth-mip", "shearwarp")["counters"]["instructions"] = 1.2e8;
@@ -215,7 +213,7 @@ TEST(Compare, CatchesAPlantedInstructionCountGrowth) {
 }
 
 TEST(Compare, ACounterThatDisappearedIsARegression) {
-  const auto base = read_json(kFixture);
+  const auto base = read_json(results_fixture());
   auto changed = base;
   record(changed, "tooth-mip", "shearwarp")["counters"].erase("voxels_processed");
   const Comparison c = compare_results(base, changed, {});
@@ -226,7 +224,7 @@ TEST(Compare, ACounterThatDisappearedIsARegression) {
 
 TEST(Compare, ReadsTheErrorMetricFromTheRecord) {
   // A new output kind's metric: "mean_offset_px", lower is better, linear.
-  auto base = read_json(kFixture);
+  auto base = read_json(results_fixture());
   auto& r = record(base, "blob-rbf", "octree-cpu");
   r["error"] = {{"mean_offset_px", 0.5}, {"rmse", 0.1}};
   r["output"] = "polylines";
@@ -259,7 +257,7 @@ TEST(Compare, DecibelMetricsUseTheirCap) {
 }
 
 TEST(Compare, OldFilesFallBackToPsnrAndRmsRel) {
-  auto base = read_json(kFixture);  // no "primary_metric" in the fixture
+  auto base = read_json(results_fixture());  // no "primary_metric" in the fixture
   const auto& image_record = record(base, "tooth-mip", "shearwarp");
   const auto image = primary_error_metric(image_record, image_record);
   ASSERT_TRUE(image.has_value());
@@ -275,7 +273,7 @@ TEST(Compare, OldFilesFallBackToPsnrAndRmsRel) {
 // ---- non-finite errors are regressions, never skipped
 
 TEST(Compare, CatchesANanError) {
-  auto changed = read_json(kFixture);
+  auto changed = read_json(results_fixture());
   record(changed, "tooth-mip", "shearwarp")["error"]["psnr_db"] = std::nan("");  // written as null
   int rc = -1;
   const auto out = compare_files(changed, "nan", rc);
@@ -285,26 +283,26 @@ TEST(Compare, CatchesANanError) {
 }
 
 TEST(Compare, CatchesANonFiniteOutputRecord) {
-  auto changed = read_json(kFixture);
+  auto changed = read_json(results_fixture());
   auto& e = record(changed, "blob-rbf", "octree-cpu")["error"];
   e["rms_rel"] = nullptr;
   e["nonfinite"] = {{"count", 3}, {"first", "sample 17"}};
   record(changed, "tooth-mip", "reference")["nonfinite"] = {{"count", 1}, {"first", "pixel (4, 2)"}};  // a reference's own
-  const Comparison c = compare_results(read_json(kFixture), changed, {});
+  const Comparison c = compare_results(read_json(results_fixture()), changed, {});
   EXPECT_EQ(row_of(c, "blob-rbf", "octree-cpu").regressions.at(0), "non-finite output: 3 values, first at sample 17");
   EXPECT_EQ(row_of(c, "tooth-mip", "reference").regressions.at(0), "non-finite output: 1 values, first at pixel (4, 2)");
   EXPECT_TRUE(row_of(c, "blob-rbf", "reference").regressions.empty());
 }
 
 TEST(Compare, AnErrorThatTurnedNullIsARegression) {
-  auto changed = read_json(kFixture);
+  auto changed = read_json(results_fixture());
   record(changed, "tooth-mip", "shearwarp")["error"] = nullptr;
-  const Comparison c = compare_results(read_json(kFixture), changed, {});
+  const Comparison c = compare_results(read_json(results_fixture()), changed, {});
   EXPECT_EQ(row_of(c, "tooth-mip", "shearwarp").regressions.at(0), "error: null, the baseline has one");
 }
 
 TEST(Compare, AFallbackIsARegression) {
-  auto base = read_json(kFixture);
+  auto base = read_json(results_fixture());
   record(base, "blob-rbf", "octree-cpu")["code_path"] = "opencl: pthread-AMD EPYC";
   auto changed = base;
   auto& r = record(changed, "blob-rbf", "octree-cpu");
@@ -318,24 +316,24 @@ TEST(Compare, AFallbackIsARegression) {
 // ---- two machines
 
 TEST(Compare, DifferentCpusAreRefused) {
-  auto changed = read_json(kFixture);
+  auto changed = read_json(results_fixture());
   changed["machine"]["cpu"] = "Other CPU 1000";
   int rc = -1;
   auto out = compare_files(changed, "cpu", rc);
   EXPECT_EQ(rc, 2) << out;
   EXPECT_NE(out.find("machine.cpu: \"Test CPU 9000\" in the baseline, \"Other CPU 1000\" in the results"), std::string::npos) << out;
   EXPECT_NE(out.find("new.json"), std::string::npos) << out;
-  EXPECT_NE(input_error([&] { compare_results(read_json(kFixture), changed, {}); }).find("--allow-cpu-change"), std::string::npos);
+  EXPECT_NE(input_error([&] { compare_results(read_json(results_fixture()), changed, {}); }).find("--allow-cpu-change"), std::string::npos);
 }
 
 // Same model name ("AMD EPYC" on Zen 3 and Zen 4 alike), another family/model or vector ISA:
 // another CPU. A field only one file has (old files) is not compared.
 TEST(Compare, AnotherFamilyModelOrIsaUnderOneNameIsAnotherCpu) {
-  auto base = read_json(kFixture);
+  auto base = read_json(results_fixture());
   base["machine"]["cpu_family"] = 25;
   base["machine"]["cpu_model"] = 1;
   base["machine"]["vector_isa"] = "avx2";
-  EXPECT_TRUE(machine_difference(read_json(kFixture), base).empty());  // the fixture has no such fields
+  EXPECT_TRUE(machine_difference(read_json(results_fixture()), base).empty());  // the fixture has no such fields
   for (const char* field : {"cpu_model", "vector_isa"}) {
     auto changed = base;
     if (std::string(field) == "cpu_model") changed["machine"]["cpu_model"] = 17;
@@ -355,7 +353,7 @@ TEST(Compare, AnotherFamilyModelOrIsaUnderOneNameIsAnotherCpu) {
 // A pair that ran another code path (the ISA path of octree-cpu) is not timed against the other,
 // and without --allow-cpu-change it is a regression that says why.
 TEST(Compare, AnotherCodePathIsNotTimedAndIsARegressionUnlessAllowed) {
-  auto base = read_json(kFixture);
+  auto base = read_json(results_fixture());
   record(base, "blob-rbf", "octree-cpu")["code_path"] = "cpu: avx2+fma, 16 lanes";
   auto changed = base;
   record(changed, "blob-rbf", "octree-cpu")["code_path"] = "cpu: scalar, 16 lanes";
@@ -378,7 +376,7 @@ TEST(Compare, AnotherCodePathIsNotTimedAndIsARegressionUnlessAllowed) {
 
 // Rates and times among the counters (a faster kernel has more GFLOP/s) are not work.
 TEST(Compare, RateCountersAreNotWork) {
-  auto base = read_json(kFixture);
+  auto base = read_json(results_fixture());
   auto& r = record(base, "blob-rbf", "octree-cpu");
   r["counters"]["kernel_gflop_per_s_per_core"] = 10.0;
   r["counters"]["kernel_gaussians_per_s"] = 1e9;
@@ -397,7 +395,7 @@ TEST(Compare, RateCountersAreNotWork) {
 // --allow-cpu-change, under its old name --ignore-machine too.
 TEST(Compare, IgnoringTheMachineJudgesWorkAndErrorButNotTime) {
  for (const std::string option : {"--allow-cpu-change", "--ignore-machine"}) {
-  auto base = read_json(kFixture);
+  auto base = read_json(results_fixture());
   record(base, "neghip-dvr", "shearwarp")["counters"]["instructions"] = 1.0e8;
   auto changed = base;
   changed["machine"]["cpu"] = "Other CPU 1000";

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace fcv::test {
 
@@ -46,6 +47,20 @@ nlohmann::json test_suite_json(const nlohmann::json& variants) {
 }
 
 void write_json(const std::filesystem::path& file, const nlohmann::json& j) { std::ofstream(file) << j.dump(2); }
+
+nlohmann::json run_suite_json(const nlohmann::json& suite_json, RunOptions options) {
+  return run_suite(parse_suite(suite_json, "harness-test.json"), options);
+}
+
+const nlohmann::json& record_of(const nlohmann::json& results, const std::string& variant) {
+  for (const auto& r : results["records"])
+    if (r["variant"] == variant) return r;
+  throw std::runtime_error("no record of " + variant);
+}
+
+std::filesystem::path results_fixture() {
+  return std::filesystem::path(FCV_SOURCE_ROOT) / "tests" / "harness" / "fixtures" / "results_fixture.json";
+}
 
 nlohmann::json read_json(const std::filesystem::path& file) { return nlohmann::json::parse(read_text(file)); }
 

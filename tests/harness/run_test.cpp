@@ -13,18 +13,9 @@
 namespace fcv::test {
 namespace {
 
-nlohmann::json run(const nlohmann::json& suite_json, RunOptions options = {}) {
-  return run_suite(parse_suite(suite_json, "harness-test.json"), options);
-}
-
-const nlohmann::json& record_of(const nlohmann::json& results, const std::string& variant) {
-  for (const auto& r : results["records"])
-    if (r["variant"] == variant) return r;
-  throw std::runtime_error("no record of " + variant);
-}
 
 TEST(Run, EveryContractFieldIsPresentAndTyped) {
-  const auto results = run(test_suite_json({"test-exact", "test-noisy"}));
+  const auto results = run_suite_json(test_suite_json({"test-exact", "test-noisy"}));
   EXPECT_TRUE(results_problems(results).empty()) << results_problems(results).front();
   EXPECT_TRUE(results["fcv_version"].is_string());
   EXPECT_EQ(results["suite"], "harness-test");
@@ -60,7 +51,7 @@ TEST(Run, EveryContractFieldIsPresentAndTyped) {
 TEST(Run, NoiseBeyondTheBudgetIsReported) {
   nlohmann::json suite = test_suite_json({"test-noisy"});
   suite["cases"][0]["scene"]["test_noise"] = 0.1;
-  const auto results = run(suite);
+  const auto results = run_suite_json(suite);
   const auto& noisy = record_of(results, "test-noisy");
   // RMSE 0.1 in R, 0.05 in G, 0 in B: sqrt(1.25 / 3) * 0.1 -> 23.80 dB < 30 dB
   EXPECT_NEAR(noisy["error"]["psnr_db"].get<double>(), 23.80, 0.01);
@@ -73,7 +64,7 @@ TEST(Run, NoiseBeyondTheBudgetIsReported) {
 }
 
 TEST(Run, AVariantThatThrowsIsRecordedAsFailedNotFatal) {
-  const auto results = run(test_suite_json({"test-throws", "test-exact"}));
+  const auto results = run_suite_json(test_suite_json({"test-throws", "test-exact"}));
   ASSERT_EQ(results["records"].size(), 3u);
   const auto& thrown = record_of(results, "test-throws");
   EXPECT_EQ(thrown["failed"], true);
@@ -88,7 +79,7 @@ TEST(Run, AVariantThatThrowsIsRecordedAsFailedNotFatal) {
 TEST(Run, AFailedReferenceFailsTheWholeCase) {
   nlohmann::json suite = test_suite_json({"test-exact"});
   suite["cases"][0]["reference"] = "test-throws";
-  const auto results = run(suite);
+  const auto results = run_suite_json(suite);
   ASSERT_EQ(results["records"].size(), 2u);
   const auto& exact = record_of(results, "test-exact");
   EXPECT_EQ(exact["failed"], true);
@@ -96,14 +87,14 @@ TEST(Run, AFailedReferenceFailsTheWholeCase) {
 }
 
 TEST(Run, AnUnknownVariantIsRecordedAsFailed) {
-  const auto results = run(test_suite_json({"no-such-variant"}));
+  const auto results = run_suite_json(test_suite_json({"no-such-variant"}));
   const auto& r = record_of(results, "no-such-variant");
   EXPECT_EQ(r["failed"], true);
   EXPECT_NE(r["message"].get<std::string>().find("no variant"), std::string::npos);
 }
 
 TEST(Run, PeersAreMarked) {
-  const auto results = run(test_suite_json({"test-slow"}));
+  const auto results = run_suite_json(test_suite_json({"test-slow"}));
   EXPECT_EQ(record_of(results, "test-slow")["peer"], true);
   EXPECT_EQ(record_of(results, "test-reference")["peer"], false);
   EXPECT_GE(record_of(results, "test-slow")["time_ms"]["min"].get<double>(), 1.9);
@@ -112,20 +103,20 @@ TEST(Run, PeersAreMarked) {
 TEST(Run, RepeatOptionOverridesTheSuite) {
   RunOptions o;
   o.repeat = 1;
-  EXPECT_EQ(record_of(run(test_suite_json({"test-exact"}), o), "test-exact")["time_ms"]["runs"], 1);
+  EXPECT_EQ(record_of(run_suite_json(test_suite_json({"test-exact"}), o), "test-exact")["time_ms"]["runs"], 1);
   o.repeat = 0;  // the warm-up frame is the only run
-  EXPECT_EQ(record_of(run(test_suite_json({"test-exact"}), o), "test-exact")["time_ms"]["runs"], 1);
+  EXPECT_EQ(record_of(run_suite_json(test_suite_json({"test-exact"}), o), "test-exact")["time_ms"]["runs"], 1);
 }
 
 TEST(Run, ACaseRepeatCapsTheTimedRounds) {
   nlohmann::json suite = test_suite_json({"test-exact"});  // the suite asks for 3 rounds
-  EXPECT_EQ(record_of(run(suite), "test-exact")["time_ms"]["runs"], 3);
+  EXPECT_EQ(record_of(run_suite_json(suite), "test-exact")["time_ms"]["runs"], 3);
   suite["cases"][0]["repeat"] = 0;  // e.g. an encoding case: the warm-up run alone
-  EXPECT_EQ(record_of(run(suite), "test-exact")["time_ms"]["runs"], 1);
+  EXPECT_EQ(record_of(run_suite_json(suite), "test-exact")["time_ms"]["runs"], 1);
   suite["cases"][0]["repeat"] = 2;
   RunOptions o;
   o.repeat = 5;  // a cap, not a floor: the run's --repeat does not raise it
-  EXPECT_EQ(record_of(run(suite, o), "test-exact")["time_ms"]["runs"], 2);
+  EXPECT_EQ(record_of(run_suite_json(suite, o), "test-exact")["time_ms"]["runs"], 2);
   suite["cases"][0]["repeat"] = -1;
   EXPECT_THROW(parse_suite(suite, "s.json"), InputError);
 }
@@ -144,7 +135,7 @@ TEST(Run, TheScenesReferenceFieldIsTheDefaultReference) {
 TEST(Run, SweepRecordsCarryTheSweptValue) {
   nlohmann::json suite = test_suite_json({"test-noisy"});
   suite["cases"][0]["sweep"] = {{"field", "test_noise"}, {"values", {0.001, 0.1}}};
-  const auto results = run(suite);
+  const auto results = run_suite_json(suite);
   ASSERT_EQ(results["records"].size(), 4u);
   const auto& last = results["records"][3];
   EXPECT_EQ(last["case"], "ramp@0.1");
@@ -158,7 +149,7 @@ TEST(Run, SweepRecordsCarryTheSweptValue) {
 TEST(Run, ImagesAreWrittenPerCaseAndVariant) {
   RunOptions o;
   o.images_dir = fresh_dir("run_images");
-  run(test_suite_json({"test-exact", "test-throws"}), o);
+  run_suite_json(test_suite_json({"test-exact", "test-throws"}), o);
   EXPECT_TRUE(std::filesystem::is_regular_file(o.images_dir / "ramp" / "test-reference.png"));
   EXPECT_TRUE(std::filesystem::is_regular_file(o.images_dir / "ramp" / "test-exact.png"));
   EXPECT_FALSE(std::filesystem::exists(o.images_dir / "ramp" / "test-throws.png"));
@@ -168,7 +159,7 @@ TEST(Run, ProgressGoesToTheGivenStream) {
   std::ostringstream log;
   RunOptions o;
   o.progress = &log;
-  run(test_suite_json({"test-exact"}), o);
+  run_suite_json(test_suite_json({"test-exact"}), o);
   EXPECT_NE(log.str().find("[1/1] ramp"), std::string::npos);
   EXPECT_NE(log.str().find("ETA"), std::string::npos);
 }

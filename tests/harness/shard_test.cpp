@@ -15,8 +15,6 @@
 namespace fcv::test {
 namespace {
 
-// From the source root, not __FILE__: under ccache's base_dir __FILE__ is relative to the build folder.
-const std::filesystem::path kFixture = std::filesystem::path(FCV_SOURCE_ROOT) / "tests" / "harness" / "fixtures" / "results_fixture.json";
 
 using Keys = std::vector<std::pair<std::string, std::string>>;
 
@@ -153,7 +151,7 @@ TEST(Shard, AShardedAndMergedRunHasTheWholeRunsCasesInOrder) {
 
 // The fixture's records split by case into `count` shards, as fcv run --shard would write them.
 std::vector<nlohmann::json> fixture_shards(int count) {
-  const auto whole = read_json(kFixture);
+  const auto whole = read_json(results_fixture());
   std::vector<std::string> cases;
   for (const auto& r : whole["records"])
     if (std::find(cases.begin(), cases.end(), r["case"]) == cases.end()) cases.push_back(r["case"]);
@@ -188,7 +186,7 @@ std::vector<std::filesystem::path> write_all(const std::string& name, const std:
 TEST(Merge, RestoresTheWholeRunsOrder) {
   auto parts = fixture_shards(3);
   const auto merged = merge_results(write_all("merge_order", {parts[1], parts[2], parts[0]}));
-  EXPECT_EQ(case_variant_list(merged), grouped_by_case(case_variant_list(read_json(kFixture))));
+  EXPECT_EQ(case_variant_list(merged), grouped_by_case(case_variant_list(read_json(results_fixture()))));
 }
 
 TEST(Merge, RefusesDifferentSuitesAndVersions) {
@@ -224,10 +222,10 @@ TEST(Merge, RefusesMissingAndMismatchedShards) {
   files = write_all("merge_counts", {parts[0], parts[1], parts[2], other[1]});
   EXPECT_NE(input_error([&] { merge_results(files); }).find("shard"), std::string::npos);
   // Unsharded files that do not overlap merge in the given order (negative control).
-  auto a = read_json(kFixture), b = a;
+  auto a = read_json(results_fixture()), b = a;
   a["records"].erase(a["records"].begin() + 3, a["records"].end());
   b["records"].erase(b["records"].begin(), b["records"].begin() + 3);
-  EXPECT_EQ(case_variant_list(merge_results(write_all("merge_plain", {a, b}))), case_variant_list(read_json(kFixture)));
+  EXPECT_EQ(case_variant_list(merge_results(write_all("merge_plain", {a, b}))), case_variant_list(read_json(results_fixture())));
 }
 
 }  // namespace

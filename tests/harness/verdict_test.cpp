@@ -14,13 +14,6 @@
 namespace fcv::test {
 namespace {
 
-nlohmann::json run(const nlohmann::json& suite_json) { return run_suite(parse_suite(suite_json, "verdict-test.json"), {}); }
-
-const nlohmann::json& record_of(const nlohmann::json& results, const std::string& variant) {
-  for (const auto& r : results["records"])
-    if (r["variant"] == variant) return r;
-  throw std::runtime_error("no record of " + variant);
-}
 
 TEST(Verdicts, NanPsnrIsNotInfinite) {
   EXPECT_TRUE(std::isnan(psnr_from_rmse(NAN)));   // before: +inf, written as the 999 dB of identical images
@@ -28,7 +21,7 @@ TEST(Verdicts, NanPsnrIsNotInfinite) {
 }
 
 TEST(Verdicts, NonFiniteOutputFailsTheRecordWithCountAndFirstPosition) {
-  const auto results = run(test_suite_json({"test-exact", "test-nan"}));
+  const auto results = run_suite_json(test_suite_json({"test-exact", "test-nan"}));
   const auto& nan = record_of(results, "test-nan");
   EXPECT_FALSE(nan["within_budget"].get<bool>());
   ASSERT_TRUE(nan["error"]["nonfinite"].is_object());
@@ -71,7 +64,7 @@ TEST(Verdicts, NanPropagatesThroughEveryOutputKind) {
 }
 
 TEST(Verdicts, TheRecordNamesItsOutputKindAndMetrics) {
-  const auto results = run(test_suite_json({"test-noisy"}));
+  const auto results = run_suite_json(test_suite_json({"test-noisy"}));
   const auto& r = record_of(results, "test-noisy");
   EXPECT_EQ(r["output"], "image");
   EXPECT_EQ(r["primary_metric"], "psnr_db");
@@ -84,19 +77,19 @@ TEST(Verdicts, TheRecordNamesItsOutputKindAndMetrics) {
 
 TEST(Verdicts, AFallbackFailsUnlessTheSceneAllowsIt) {
   auto suite = test_suite_json({"test-exact", "test-fallback"});
-  auto results = run(suite);
+  auto results = run_suite_json(suite);
   const auto& fb = record_of(results, "test-fallback");
   EXPECT_EQ(fb["fallback"], "planted fallback");
   EXPECT_EQ(fb["code_path"], "cpu");
   EXPECT_FALSE(fb["within_budget"].get<bool>());
   EXPECT_TRUE(record_of(results, "test-exact")["within_budget"].get<bool>());
   suite["cases"][0]["scene"]["allow_fallback"] = true;
-  results = run(suite);
+  results = run_suite_json(suite);
   EXPECT_TRUE(record_of(results, "test-fallback")["within_budget"].get<bool>());
 }
 
 TEST(Verdicts, FailuresSayWhetherTheInputWasBad) {
-  const auto results = run(test_suite_json({"test-throws", "test-bad-input"}));
+  const auto results = run_suite_json(test_suite_json({"test-throws", "test-bad-input"}));
   EXPECT_EQ(record_of(results, "test-throws")["failure"], "internal");
   EXPECT_EQ(record_of(results, "test-bad-input")["failure"], "input");
 }

@@ -9,6 +9,7 @@
 #include "core/registry.h"
 #include "datasets/procedural.h"
 #include "reference/parcoords/parcoords_scene.h"
+#include "tests/parcoords/parcoords_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -21,17 +22,6 @@ namespace {
 
 using nlohmann::json;
 
-RenderOutput render(const std::string& variant, const json& scene, int threads = 1) {
-  json j = scene;
-  j["technique"] = "parcoords";
-  auto v = VariantRegistry::find("parcoords", variant).create();
-  v->prepare(Scene::parse(j, "accel.json"), RenderSettings{threads});
-  return v->render();
-}
-
-bool same_pixels(const Image& a, const Image& b) {
-  return a.pixels.size() == b.pixels.size() && std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
-}
 
 TEST(ParcoordsAccel, BrushAtanWithinTwoUlpOfStdAtan) {
   std::mt19937_64 rng(17);
@@ -123,10 +113,6 @@ TEST(ParcoordsAccel, DensityColumnsHoldTheLinesArea) {
     for (int py = 0; py < 120; ++py) ASSERT_EQ(acc[(std::size_t(py) * 100 + std::size_t(px)) * 2], 0.0f);  // outside the gap
 }
 
-json table_scene(const std::string& table, const std::string& blend) {
-  return {{"dataset", table}, {"image", {256, 160}}, {"padding", 10}, {"blend", blend}, {"line_width", 1.25}, {"density_gain", 3.0},
-          {"brushes", {{"brushes", json::array({{{"type", "angular"}, {"axes", {"x1", "x2"}}, {"angles", {-10, 25}}, {"smooth", 40}}})}}}};
-}
 
 // Many rows: the automatic bins grow past one pixel, and the frame still meets 35 dB against the
 // float scanline drawing every segment (the exact reference would take minutes here).
@@ -134,13 +120,13 @@ TEST(ParcoordsAccel, CoarseAutoBinsMeetTheBudgetOnManyRows) {
   json s = table_scene("table:rows=600000,dims=3,mix=0.5,seed=8", "density");
   s["image"] = {320, 240};
   s["density_gain"] = 0.05;
-  const auto fast = render("density-bins", s, 2), ref = render("scanline", s, 2);
+  const auto fast = render_parcoords("density-bins", s, 2), ref = render_parcoords("scanline", s, 2);
   EXPECT_GT(fast.counters.at("bin_px"), 1.5);
   EXPECT_LT(fast.counters.at("bins_drawn"), 0.25 * 600000 * 2);
   EXPECT_GE(compare_images(ref.image, fast.image).psnr_db, 35);
   // negative control: one coarse bin per 40 pixels is visibly wrong
   s["density_bins"] = 6;
-  EXPECT_LT(compare_images(ref.image, render("density-bins", s, 2).image).psnr_db, 35);
+  EXPECT_LT(compare_images(ref.image, render_parcoords("density-bins", s, 2).image).psnr_db, 35);
 }
 
 TEST(ParcoordsAccel, IncrementalFlipRedrawsTwoGapsAndEqualsTheFullFrame) {
@@ -148,7 +134,7 @@ TEST(ParcoordsAccel, IncrementalFlipRedrawsTwoGapsAndEqualsTheFullFrame) {
     SCOPED_TRACE(blend);
     json s = table_scene("table:rows=2000,dims=6,seed=31,nan=0.01", blend);
     s["axes"] = json::array({"x0", "x1", "x2", {{"column", "x3"}, {"flip", true}}, "x4", "x5"});
-    const auto inc = render("incremental", s, 2), again = render("incremental", s, 1), full = render("scanline", s, 1);
+    const auto inc = render_parcoords("incremental", s, 2), again = render_parcoords("incremental", s, 1), full = render_parcoords("scanline", s, 1);
     EXPECT_TRUE(same_pixels(inc.image, full.image));
     EXPECT_TRUE(same_pixels(again.image, inc.image));
     EXPECT_EQ(inc.counters.at("flipped_axis"), 3);
@@ -158,35 +144,35 @@ TEST(ParcoordsAccel, IncrementalFlipRedrawsTwoGapsAndEqualsTheFullFrame) {
     // negative control: the cached state before the flip is a different image
     json before = s;
     before["axes"][3]["flip"] = false;
-    EXPECT_FALSE(same_pixels(render("scanline", before, 1).image, inc.image));
+    EXPECT_FALSE(same_pixels(render_parcoords("scanline", before, 1).image, inc.image));
     // the first axis flipped: one gap
     json first = s;
     first["axes"] = json::array({{{"column", "x0"}, {"flip", true}}, "x1", "x2", "x3", "x4", "x5"});
-    const auto one = render("incremental", first, 2);
+    const auto one = render_parcoords("incremental", first, 2);
     EXPECT_EQ(one.counters.at("gap_rasterizations"), 1);
-    EXPECT_TRUE(same_pixels(one.image, render("scanline", first, 1).image));
+    EXPECT_TRUE(same_pixels(one.image, render_parcoords("scanline", first, 1).image));
     // flipping x2, an axis of the angular brush's gap: the DOI changes, every gap is redrawn
     json angular = s;
     angular["axes"] = json::array({"x0", "x1", {{"column", "x2"}, {"flip", true}}, "x3", "x4", "x5"});
-    const auto all = render("incremental", angular, 2);
+    const auto all = render_parcoords("incremental", angular, 2);
     EXPECT_EQ(all.counters.at("gap_rasterizations"), 5);
-    EXPECT_TRUE(same_pixels(all.image, render("scanline", angular, 1).image));
+    EXPECT_TRUE(same_pixels(all.image, render_parcoords("scanline", angular, 1).image));
   }
 }
 
 TEST(ParcoordsAccel, ProgressivePreviewThenTheQualityImage) {
   json d = table_scene("table:rows=70000,dims=4,mix=0.5,seed=12", "density");
   d["density_gain"] = 0.3;
-  const auto pd = render("progressive", d, 2);
-  EXPECT_TRUE(same_pixels(pd.image, render("density-bins", d, 1).image));
+  const auto pd = render_parcoords("progressive", d, 2);
+  EXPECT_TRUE(same_pixels(pd.image, render_parcoords("density-bins", d, 1).image));
   EXPECT_EQ(pd.counters.at("preview_rows"), 17500);  // every 4th row
   EXPECT_GT(pd.counters.at("preview_psnr_db"), 20);
   EXPECT_LT(pd.counters.at("preview_psnr_db"), 999);
   EXPECT_GE(pd.counters.at("preview_ms"), 0);
   EXPECT_LE(pd.counters.at("preview_ms"), pd.counters.at("final_ms"));
   json o = table_scene("table:rows=70000,dims=4,mix=0.5,seed=12", "over");
-  const auto po = render("progressive", o, 2);
-  EXPECT_TRUE(same_pixels(po.image, render("scanline", o, 1).image));
+  const auto po = render_parcoords("progressive", o, 2);
+  EXPECT_TRUE(same_pixels(po.image, render_parcoords("scanline", o, 1).image));
   EXPECT_LT(po.counters.at("preview_psnr_db"), 999);
 }
 

@@ -5,6 +5,7 @@
 #include "core/registry.h"
 #include "reference/parcoords/axis_histograms.h"
 #include "reference/parcoords/parcoords_scene.h"
+#include "tests/parcoords/parcoords_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -25,11 +26,6 @@ json scene_json(int bins) {
 
 parcoords::ParcoordsScene load(const json& j, int threads = 1) { return parcoords::load_parcoords_scene(Scene::parse(j, "test.json"), threads); }
 
-Image render(const std::string& variant, const json& j) {
-  auto v = VariantRegistry::find("parcoords", variant).create();
-  v->prepare(Scene::parse(j, "test.json"), RenderSettings{1});
-  return v->render().image;
-}
 
 TEST(AxisHistograms, CountsEqualACountByHandWithNanCellsLeftOut) {
   const auto s = load(scene_json(8), 2);
@@ -51,7 +47,7 @@ TEST(AxisHistograms, CountsEqualACountByHandWithNanCellsLeftOut) {
 
 TEST(AxisHistograms, BarsLieBesideTheirAxesWithLengthsProportionalToTheCounts) {
   const auto s = load(scene_json(4));
-  const Image with = render("reference", scene_json(4)), without = render("reference", scene_json(0));
+  const Image with = render_parcoords("reference", scene_json(4)).image, without = render_parcoords("reference", scene_json(0)).image;
   double top = 0;
   for (const auto& h : s.histograms)
     for (double c : h) top = std::max(top, c);
@@ -69,7 +65,7 @@ TEST(AxisHistograms, BarsLieBesideTheirAxesWithLengthsProportionalToTheCounts) {
       EXPECT_EQ(with.at(past, y)[0], without.at(past, y)[0]) << a << " " << b;
     }
   // the fast variants draw the same bars (finish_frame is shared): the images agree where no line is
-  EXPECT_EQ(std::memcmp(render("scanline", scene_json(4)).pixels.data(), with.pixels.data(), with.pixels.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(render_parcoords("scanline", scene_json(4)).image.pixels.data(), with.pixels.data(), with.pixels.size() * sizeof(float)), 0);
 }
 
 TEST(AxisHistograms, BadBinCountsAndOpacitiesNameTheField) {

@@ -6,6 +6,7 @@
 #include "core/registry.h"
 #include "reference/parcoords/parcoords_scene.h"
 #include "reference/parcoords/pick.h"
+#include "tests/parcoords/parcoords_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -17,18 +18,7 @@ namespace {
 
 using nlohmann::json;
 
-RenderOutput render(const std::string& variant, const json& scene, int threads = 1) {
-  json j = scene;
-  j["technique"] = "parcoords";
-  auto v = VariantRegistry::find("parcoords", variant).create();
-  v->prepare(Scene::parse(j, "test.json"), RenderSettings{threads});
-  return v->render();
-}
 
-json table_scene(const std::string& table, const std::string& blend) {
-  return {{"dataset", table}, {"image", {256, 160}}, {"padding", 10}, {"blend", blend}, {"line_width", 1.25}, {"density_gain", 3.0},
-          {"brushes", {{"brushes", json::array({{{"type", "angular"}, {"axes", {"x1", "x2"}}, {"angles", {-10, 25}}, {"smooth", 40}}})}}}};
-}
 
 TEST(Parcoords, DrawingOrderIsContextFirstThenByDoi) {
   const auto o = parcoords::drawing_order({0.5, 0, 1, 0, 0.25});
@@ -45,8 +35,8 @@ TEST(Parcoords, DensityToneMap) {
 }
 
 TEST(Parcoords, NanCellsAreSkippedAndCounted) {
-  const auto clean = render("reference", table_scene("table:rows=300,dims=4,seed=2", "over"));
-  const auto holes = render("reference", table_scene("table:rows=300,dims=4,seed=2,nan=0.1", "over"));
+  const auto clean = render_parcoords("reference", table_scene("table:rows=300,dims=4,seed=2", "over"));
+  const auto holes = render_parcoords("reference", table_scene("table:rows=300,dims=4,seed=2,nan=0.1", "over"));
   EXPECT_EQ(clean.counters.at("nan_segments_skipped"), 0);
   EXPECT_EQ(clean.counters.at("segments_drawn"), 300 * 3);
   const double skipped = holes.counters.at("nan_segments_skipped");
@@ -67,12 +57,12 @@ TEST(Parcoords, FastVariantsMeetTheTargetOnRandomTables) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const std::string table = "table:rows=1500,dims=5,mix=0.4,seed=" + std::to_string(seed);
     const auto over = table_scene(table, "over"), density = table_scene(table, "density");
-    const auto ref_over = render("reference", over), ref_density = render("reference", density);
-    EXPECT_GE(psnr(ref_over, render("scanline", over, 2)), 35);
-    EXPECT_GE(psnr(ref_density, render("scanline", density, 2)), 35);
-    EXPECT_GE(psnr(ref_density, render("density-bins", density, 2)), 35);
+    const auto ref_over = render_parcoords("reference", over), ref_density = render_parcoords("reference", density);
+    EXPECT_GE(psnr(ref_over, render_parcoords("scanline", over, 2)), 35);
+    EXPECT_GE(psnr(ref_density, render_parcoords("scanline", density, 2)), 35);
+    EXPECT_GE(psnr(ref_density, render_parcoords("density-bins", density, 2)), 35);
     // negative control: the reference of another table is far from this one
-    const auto other = render("reference", table_scene(table + "1", "over"));
+    const auto other = render_parcoords("reference", table_scene(table + "1", "over"));
     EXPECT_LT(psnr(ref_over, other), 30);
   }
 }
@@ -80,20 +70,20 @@ TEST(Parcoords, FastVariantsMeetTheTargetOnRandomTables) {
 TEST(Parcoords, SameImageForOneAndTwoThreads) {
   for (const std::string v : {"reference", "scanline", "density-bins"}) {
     const auto scene = table_scene("table:rows=800,dims=6,seed=9", "density");
-    const auto a = render(v, scene, 1), b = render(v, scene, 2);
+    const auto a = render_parcoords(v, scene, 1), b = render_parcoords(v, scene, 2);
     ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
     EXPECT_EQ(std::memcmp(a.image.pixels.data(), b.image.pixels.data(), a.image.pixels.size() * sizeof(float)), 0) << v;
   }
 }
 
 TEST(Parcoords, DensityBinsRejectsOverScenes) {
-  EXPECT_THROW(render("density-bins", table_scene("table:rows=10,dims=3", "over")), InputError);
+  EXPECT_THROW(render_parcoords("density-bins", table_scene("table:rows=10,dims=3", "over")), InputError);
 }
 
 TEST(Parcoords, BadScenesNameTheField) {
   auto message = [](const json& scene) {
     try {
-      render("reference", scene);
+      render_parcoords("reference", scene);
     } catch (const InputError& e) {
       return std::string(e.what());
     }

@@ -11,6 +11,7 @@
 #include "core/files.h"
 #include "core/metrics.h"
 #include "core/registry.h"
+#include "tests/parcoords/parcoords_test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -72,12 +73,6 @@ json small_scene() {
   return {{"technique", "parcoords"}, {"dataset", "table:rows=1000,dims=5,seed=11"}, {"image", {320, 240}}, {"padding", 16}, {"line_width", 1}};
 }
 
-RenderOutput render(const std::string& variant, const json& scene, int threads = 1) {
-  auto v = VariantRegistry::find("parcoords", variant).create();
-  v->prepare(Scene::parse(scene, "peer_test.json"), RenderSettings{threads});
-  v->render();        // warm-up
-  return v->render();  // a steady frame
-}
 
 // Pearson correlation of the luminance of two images of one size.
 double correlation(const Image& a, const Image& b) {
@@ -95,8 +90,8 @@ double correlation(const Image& a, const Image& b) {
 
 void expect_resembles_reference(const std::string& variant) {
   const json scene = small_scene();
-  const RenderOutput ref = render("reference", scene);
-  const RenderOutput peer = render(variant, scene);
+  const RenderOutput ref = render_parcoords("reference", scene, 1, true);
+  const RenderOutput peer = render_parcoords(variant, scene, 1, true);
   ASSERT_EQ(peer.image.width, ref.image.width);
   ASSERT_EQ(peer.image.height, ref.image.height);
   const double psnr = compare_images(ref.image, peer.image).psnr_db;
@@ -110,7 +105,7 @@ void expect_resembles_reference(const std::string& variant) {
   // negative control: the axes alone (no lines) must fail both bounds
   json blank = scene;
   blank["line_width"] = 0;
-  const RenderOutput axes_only = render("reference", blank);
+  const RenderOutput axes_only = render_parcoords("reference", blank, 1, true);
   EXPECT_LT(compare_images(ref.image, axes_only.image).psnr_db, b.psnr_db);
   EXPECT_LT(correlation(ref.image, axes_only.image), b.correlation);
   EXPECT_EQ(peer.counters.at("rows_left_out"), 0);
