@@ -108,11 +108,12 @@ def stability_chart(group, records, spec, style, decorate=None):
     metric = spec.primary
     field = records[0]["sweep"]["field"]
     fig, (ax_e, ax_t) = plt.subplots(2, 1, figsize=(6.4, 6.4), sharex=True)
-    errors = []
+    errors, times = [], []
     for variant in ordered(r["variant"] for r in records):
         rs = sorted((r for r in records if r["variant"] == variant), key=sweep_value)
         marker, colour = style(variant)
         ok = [r for r in rs if not r.get("failed")]
+        times += [median_ms(r) for r in ok]
         ax_t.plot([sweep_value(r) for r in ok], [median_ms(r) for r in ok], marker=marker, color=colour, markersize=3,
                   linewidth=1, label=variant_label(rs[0]))
         scored = [(sweep_value(r), spec.value(r)) for r in ok if r.get("error") is not None]
@@ -132,9 +133,10 @@ def stability_chart(group, records, spec, style, decorate=None):
         ax_e.axhline(limit, color="tab:orange", linewidth=1, linestyle="-.", label="error budget")
     if metric.scale != "db" and use_log(errors):
         ax_e.set_yscale("log")
-    ax_t.set_yscale("log")
+    if use_log(times):  # a sweep whose every point failed has no times to put on a log axis
+        ax_t.set_yscale("log")
     ax_e.set_ylabel(metric.axis_label())
-    ax_t.set_ylabel("time per frame (ms, log)")
+    ax_t.set_ylabel("time per frame (ms, log)" if use_log(times) else "time per frame (ms)")
     if decorate:
         decorate(ax_e, ax_t, records, spec)
     ax_t.set_xlabel(field)

@@ -80,5 +80,21 @@ class ParcoordsSection(unittest.TestCase):
         self.assertEqual(parcoords.image_file_name("a b/c@1t"), "a_b_c@1t")
 
 
+
+@unittest.skipUnless(HAVE_MATPLOTLIB, "python3-matplotlib missing")
+class StabilityChartOfFailedSweeps(unittest.TestCase):
+    def test_a_sweep_whose_every_point_failed_still_draws(self):
+        import matplotlib
+        matplotlib.use("Agg")
+        from fcv_report.charts import stability_chart, variant_styles
+        from fcv_report.metrics import error_spec
+        recs = [dict(record("s@%d" % v, "reference", 0.0, "render"), failed=True, sweep={"group": "s", "field": "dims", "value": v})
+                for v in (10, 100)]
+        fig = stability_chart("s", recs, error_spec(recs), variant_styles())
+        out = tempfile.mkdtemp()
+        fig.savefig(os.path.join(out, "s.png"))  # raised "no positive values" on the log time axis
+        self.assertNotEqual(fig.axes[1].get_yscale(), "log")
+
+
 if __name__ == "__main__":
     unittest.main()
