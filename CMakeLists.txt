@@ -71,6 +71,10 @@ set(FCV_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
 
 # ---- core: shared types (volumes, images, cameras, transfer functions, gradients, DOI, scenes, metrics)
 file(GLOB FCV_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+# core/brush.cpp compiles under `#pragma GCC optimize("no-trapping-math")` (its block loops
+# vectorize only so): on its own, so that the pragma reaches no other source of a unity batch
+# and the inline brush maths it vectorizes are compiled under it.
+set_source_files_properties(core/brush.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_library(fcv_core STATIC ${FCV_CORE_SOURCES})
 target_include_directories(fcv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(fcv_core PUBLIC FCV_VERSION="${PROJECT_VERSION}" FCV_SOURCE_ROOT="${FCV_SOURCE_ROOT}")
