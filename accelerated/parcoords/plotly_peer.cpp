@@ -106,14 +106,7 @@ class PlotlyPeer : public Variant {
                                " (apt-get install chromium; scripts/install-deps.sh does, unless FCV_BROWSER_PEER=0)");
 
     doi_ = scene_doi(s_, settings.threads);
-    const std::vector<std::size_t> order = drawing_order(doi_);
-    std::vector<std::size_t> kept;
-    kept.reserve(rows);
-    for (std::size_t r : order) {
-      bool finite = true;
-      for (std::size_t a = 0; a < axes && finite; ++a) finite = std::isfinite(s_.y(a, r));
-      if (finite) kept.push_back(r);
-    }
+    const std::vector<std::size_t> kept = rows_with_every_cell(s_, drawing_order(doi_));
     rows_left_out_ = double(rows - kept.size());
     if (kept.empty()) fail_input(file + ": dataset", "every row has a missing cell: the plotly peer has nothing to draw");
     std::vector<float> values(kept.size() * axes), doi(kept.size());

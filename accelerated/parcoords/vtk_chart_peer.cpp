@@ -99,14 +99,7 @@ class VtkChartPeer : public Variant {
 
     // The table: one float column per axis (normalized coordinate), rows in drawing order, NaN rows left out.
     doi_ = scene_doi(s_, settings.threads);
-    const std::vector<std::size_t> order = drawing_order(doi_);
-    std::vector<std::size_t> kept;
-    kept.reserve(rows);
-    for (std::size_t r : order) {
-      bool finite = true;
-      for (std::size_t a = 0; a < axes && finite; ++a) finite = std::isfinite(s_.y(a, r));
-      if (finite) kept.push_back(r);
-    }
+    const std::vector<std::size_t> kept = rows_with_every_cell(s_, drawing_order(doi_));
     rows_left_out_ = double(rows - kept.size());
     if (kept.empty()) fail_input(file + ": dataset", "every row has a missing cell: the vtk-chart peer has nothing to draw");
     table_ = vtkSmartPointer<vtkTable>::New();

@@ -104,6 +104,17 @@ std::vector<std::size_t> drawing_order(const std::vector<double>& doi) {
   return order;
 }
 
+std::vector<std::size_t> rows_with_every_cell(const ParcoordsScene& s, const std::vector<std::size_t>& order) {
+  std::vector<std::size_t> kept;
+  kept.reserve(order.size());
+  for (std::size_t r : order) {
+    bool finite = true;
+    for (std::size_t a = 0; a < s.view.axes.size() && finite; ++a) finite = std::isfinite(s.y(a, r));
+    if (finite) kept.push_back(r);
+  }
+  return kept;
+}
+
 std::array<double, 4> line_rgba(const Style& s, double d) {
   const double a = s.opacity(d);
   std::array<double, 4> c{};

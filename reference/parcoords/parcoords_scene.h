@@ -74,6 +74,10 @@ std::vector<double> scene_doi(const ParcoordsScene& s, int threads);
 // by row index (a stable sort), so the most interesting lines end on top.
 std::vector<std::size_t> drawing_order(const std::vector<double>& doi);
 
+// The rows of `order` (in that order) with a finite coordinate on every axis: what a peer that
+// cannot skip single segments draws (the peers leave a row with a missing cell out whole).
+std::vector<std::size_t> rows_with_every_cell(const ParcoordsScene& s, const std::vector<std::size_t>& order);
+
 // Premultiplied colour and alpha of a row's line with DOI d: (opacity(d) * colour(d), opacity(d)).
 std::array<double, 4> line_rgba(const Style& s, double doi);
 
