@@ -4,8 +4,8 @@
 // heights, each non-empty bin drawn once as a line between its segments' weighted mean end
 // heights, column by column into an L1-resident column accumulator (a box of the line's exact
 // area per column deposited as four steps into a difference array, one prefix sum per column).
-// Bins: "density_bins" per image height when set; by default 1 pixel up to 1.5e5 segments per
-// gap, then sqrt(segments / 1.5e5) pixels (density_engine.h auto_bin_px). A segment with an end
+// Bins: "density_bins" per image height when set; by default 1 pixel up to 1e5 segments per
+// gap, then sqrt(segments / 1e5) pixels (density_engine.h auto_bin_px). A segment with an end
 // outside the image height is drawn on its own (counted in unbinned_segments).
 // Timed frame: the rows' pixel heights, the histograms and the drawing (the DOI column and the
 // per-row weights are the scene's state, computed in prepare()).
@@ -39,7 +39,7 @@ class ParcoordsDensityBins : public Variant {
     std::vector<float> acc(std::size_t(l.width) * std::size_t(l.height) * 2, 0.0f);
     const DensityStats d = draw_density(s_, ys, rows_, 1, 1.0f, bin_px_, {}, acc, threads_);
     RenderOutput out;
-    out.image = density_image(s_, acc);
+    out.image = density_image(s_, acc, threads_);
     out.rows = doi_;
     out.counters["segments_drawn"] = d.segments;
     out.counters["bins_drawn"] = d.bins;

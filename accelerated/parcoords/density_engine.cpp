@@ -65,7 +65,11 @@ std::vector<std::vector<float>> axis_pixel_heights(const ParcoordsScene& s, std:
 }
 
 float auto_bin_px(double segments_per_gap) {
-  constexpr double kFine = 1.5e5;
+  // The coarsest bins that keep a margin over the fast-vs-reference bound (35 dB), measured
+  // against the float scanline on the 12-axis procedural table at 10^6 rows and 1024x768:
+  // kFine 1.5e5: 45.2 dB with 408,952 bins; 1e5: 42.1 dB, 277,587 bins; 5e4: 37.3 dB, 142,550
+  // bins, but 31.9 dB on 6x10^5 rows at 320x240 (tests/parcoords CoarseAutoBins...); 2e4: 31.6 dB.
+  constexpr double kFine = 1e5;
   return segments_per_gap <= kFine ? 1.0f : float(std::sqrt(segments_per_gap / kFine));
 }
 
@@ -202,17 +206,21 @@ DensityStats draw_density(const ParcoordsScene& s, const std::vector<std::vector
   return total;
 }
 
-Image density_image(const ParcoordsScene& s, const std::vector<float>& acc) {
+Image density_image(const ParcoordsScene& s, const std::vector<float>& acc, int threads) {
   const Layout& l = s.layout;
   const Style& st = s.style;
   Image image(l.width, l.height);
-  for (std::size_t i = 0; i < std::size_t(l.width) * std::size_t(l.height); ++i) {
-    const double a0 = acc[2 * i], a1 = acc[2 * i + 1];
-    std::array<double, 3> rgb{};
-    for (int k = 0; k < 3; ++k) rgb[std::size_t(k)] = a0 * st.context_color[std::size_t(k)] + a1 * st.focus_color[std::size_t(k)];
-    const auto v = density_tone_map(st, rgb[0], rgb[1], rgb[2], a0 + a1);
-    for (int k = 0; k < 4; ++k) image.pixels[4 * i + std::size_t(k)] = float(v[std::size_t(k)]);
-  }
+  const std::size_t W = std::size_t(l.width);
+  // the tone map (one exp per covered pixel) row by row in parallel: each pixel is its own
+  parallel_for(0, std::size_t(l.height), threads, [&](std::size_t y) {
+    for (std::size_t i = y * W; i < (y + 1) * W; ++i) {
+      const double a0 = acc[2 * i], a1 = acc[2 * i + 1];
+      std::array<double, 3> rgb{};
+      for (int k = 0; k < 3; ++k) rgb[std::size_t(k)] = a0 * st.context_color[std::size_t(k)] + a1 * st.focus_color[std::size_t(k)];
+      const auto v = density_tone_map(st, rgb[0], rgb[1], rgb[2], a0 + a1);
+      for (int k = 0; k < 4; ++k) image.pixels[4 * i + std::size_t(k)] = float(v[std::size_t(k)]);
+    }
+  });
   finish_frame(s, image);
   return image;
 }

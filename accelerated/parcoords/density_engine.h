@@ -41,8 +41,8 @@ struct DensityStats {
   double segments = 0, skipped = 0, bins = 0, unbinned = 0, bin_columns = 0, gaps = 0;
 };
 
-// The automatic bin size for `segments` segments per gap: 1 pixel up to 1.5e5 segments, then
-// growing as sqrt(segments / 1.5e5) (the drawing cost, bins x columns, stays flat in rows while
+// The automatic bin size for `segments` segments per gap: 1 pixel up to 1e5 segments, then
+// growing as sqrt(segments / 1e5) (the drawing cost, bins x columns, stays flat in rows while
 // the mean bin holds enough segments that the image is a smooth density).
 float auto_bin_px(double segments_per_gap);
 
@@ -55,6 +55,6 @@ DensityStats draw_density(const ParcoordsScene& s, const std::vector<std::vector
 
 // The frame from `acc`: tone map (parcoords_scene.h density_tone_map of W0 context + W1 focus),
 // axes and background.
-Image density_image(const ParcoordsScene& s, const std::vector<float>& acc);
+Image density_image(const ParcoordsScene& s, const std::vector<float>& acc, int threads);
 
 }  // namespace fcv::parcoords

@@ -1,6 +1,6 @@
 // Variant "progressive" of technique "parcoords" (render mode): progressive rendering
 // (TECHNIQUES.md §4: a fast preview, then the high-quality image), both in one timed frame.
-//  - preview: a strided subsample of the rows, every S-th with S = max(1, rows / 16384) (over:
+//  - preview: a strided subsample of the rows, every S-th with S = max(1, rows / 8192) (over:
 //    of the drawing order), drawn as a cheap frame: density scenes by the aggregated density
 //    frame (density_engine.h) with weights x S and 6-pixel bins (at least height / 128),
 //    over scenes by the scanline (frame_tiles.h scanline_tile);
@@ -37,7 +37,9 @@ double rgb_psnr(const Image& a, const Image& b) {
     }
   return psnr_from_rmse(std::sqrt(s / double(3 * (a.pixels.size() / 4))));
 }
-constexpr std::size_t kPreviewRows = 16384;
+// The preview's budget is time, not error (issue 15: <= 30 ms at 10^6 rows): 8192 rows (measured
+// at 10^6 rows x 12 axes: preview_psnr_db 21.0 dB against the final image; 16384 rows: 23.5 dB).
+constexpr std::size_t kPreviewRows = 8192;
 
 class ParcoordsProgressive : public Variant {
  public:
@@ -70,7 +72,7 @@ class ParcoordsProgressive : public Variant {
       const float coarse = std::max(6.0f, float(l.height) / 128.0f);
       preview_rows = double(ys[0].size());
       draw_density(s_, ys, rows_, step_, float(step_), coarse, {}, acc, threads_);
-      preview = density_image(s_, acc);
+      preview = density_image(s_, acc, threads_);
     } else {
       preview = scanline_frame(preview_order_, preview_rgba_);
       preview_rows = double(preview_order_.size());
@@ -81,7 +83,7 @@ class ParcoordsProgressive : public Variant {
       const auto ys = axis_pixel_heights(s_, 1, threads_);
       std::vector<float> acc(std::size_t(l.width) * std::size_t(l.height) * 2, 0.0f);
       const DensityStats d = draw_density(s_, ys, rows_, 1, 1.0f, bin_px_, {}, acc, threads_);
-      out.image = density_image(s_, acc);
+      out.image = density_image(s_, acc, threads_);
       out.counters["bins_drawn"] = d.bins;
       out.counters["segments_drawn"] = d.segments;
       out.counters["nan_segments_skipped"] = d.skipped;

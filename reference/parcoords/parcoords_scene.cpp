@@ -125,7 +125,11 @@ std::array<double, 4> line_rgba(const Style& s, double d) {
 
 std::array<double, 4> density_tone_map(const Style& s, double r, double g, double b, double a) {
   if (!(a > 0)) return {0, 0, 0, 0};
-  const double alpha = 1.0 - std::exp(-s.density_gain * a);
+  // 1 - exp(-x) rounds to exactly 1 in double once exp(-x) < 2^-54 (x > 37.43): skip the exp
+  // there (the same value, bit for bit, without glibc's slow path near underflow)
+  constexpr double kSaturated = 38.0;
+  const double x = s.density_gain * a;
+  const double alpha = x > kSaturated ? 1.0 : 1.0 - std::exp(-x);
   const double k = alpha / a;
   return {r * k, g * k, b * k, alpha};
 }

@@ -11,7 +11,7 @@ except ImportError:
     HAVE_MATPLOTLIB = False
 
 from fcv_report import cli
-from fcv_report.sections import parcoords
+from fcv_report.sections import generic, parcoords
 
 IMAGE_METRICS = {"psnr_db": {"unit": "dB", "better": "higher", "scale": "linear"}}
 ROWS_METRICS = {"max_abs": {"unit": "", "better": "lower", "scale": "log"}}
@@ -77,7 +77,7 @@ class ParcoordsSection(unittest.TestCase):
         self.assertIn("](images/cars-over/scanline.png)", md)
         self.assertNotIn("vtk-chart.png", md)  # the peer saved no picture
         # a case whose folder name needs escaping is found under fcv's file name
-        self.assertEqual(parcoords.image_file_name("a b/c@1t"), "a_b_c@1t")
+        self.assertEqual(generic.image_file_name("a b/c@1t"), "a_b_c@1t")
 
 
 

@@ -165,7 +165,7 @@ TEST(ParcoordsAccel, ProgressivePreviewThenTheQualityImage) {
   d["density_gain"] = 0.3;
   const auto pd = render_parcoords("progressive", d, 2);
   EXPECT_TRUE(same_pixels(pd.image, render_parcoords("density-bins", d, 1).image));
-  EXPECT_EQ(pd.counters.at("preview_rows"), 17500);  // every 4th row
+  EXPECT_EQ(pd.counters.at("preview_rows"), 8750);  // every 8th row
   EXPECT_GT(pd.counters.at("preview_psnr_db"), 20);
   EXPECT_LT(pd.counters.at("preview_psnr_db"), 999);
   EXPECT_GE(pd.counters.at("preview_ms"), 0);

@@ -2,6 +2,9 @@
 speed-up, error, model size, the technique's report counters, budget), a speed-versus-error chart
 per data set, the cases run at several thread counts side by side, its stability sweeps and its
 growth sweeps. Technique sections call these pieces and add their own."""
+import os
+import re
+
 from ..charts import first_over_budget, growth_chart, growth_series, speed_error_chart, stability_chart
 from ..fmt import DASH, Strong, file_stem, fmt_bytes, fmt_count, fmt_ms, fmt_ratio, fmt_size
 from ..load import (dataset, group_by, is_reference, median_ms, ordered, partition, sweep_value,
@@ -202,3 +205,36 @@ def growth_sweeps(report, ctx, technique, records):
     report.table(["Sweep", "Variant", "Quantity", "Exponent", "R²", "Points", "Sizes"], rows,
                  "%s: growth exponents (least squares on log-log axes)" % technique,
                  tex="growth-" + file_stem(technique))
+
+
+# ---------------------------------------------------------------- images
+
+def image_file_name(name):
+    """The name `fcv run --images` gives a case's folder or a variant's picture
+    (bench/runner/case_runner.cpp file_name_for)."""
+    return re.sub(r"[^A-Za-z0-9._@-]", "_", name)
+
+
+def image_strips(report, ctx, records):
+    """Each case's pictures side by side (reference first), where the run saved them with
+    `fcv run --images` into the context's images folder."""
+    folder = getattr(ctx, "images_dir", None)
+    if not folder or not os.path.isdir(folder):
+        return
+    strips = []
+    for case, rs in group_by(records, lambda r: r["case"]):
+        cells = []
+        for variant in ordered(r["variant"] for r in rs):
+            rel = os.path.join(image_file_name(case), image_file_name(variant) + ".png")
+            if os.path.isfile(os.path.join(folder, rel)):
+                cells.append((variant, "images/" + rel.replace(os.sep, "/")))
+        if len(cells) > 1:
+            strips.append((case, cells))
+    if not strips:
+        return
+    report.heading(3, "Images")
+    report.text("Each case's pictures side by side, the reference first (peers included where they drew).")
+    for case, cells in strips:
+        report.text("**%s**\n\n| %s |\n|%s\n| %s |" % (
+            case, " | ".join(v for v, _ in cells), "---|" * len(cells),
+            " | ".join("![%s %s](%s)" % (case, v, path) for v, path in cells)))

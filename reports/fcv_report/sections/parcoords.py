@@ -3,11 +3,8 @@ counts, stability, growth), then the rendered images of each case side by side (
 variants, peers; where the run saved them with `fcv run --images`), and the brush table: for
 each brush case, the rows selected (DOI = 1), the rows touched (DOI > 0) and the DOI histogram
 that the reference records (reference/parcoords/parcoords_reference.cpp)."""
-import os
-import re
-
 from ..fmt import DASH, file_stem, fmt_count, fmt_ms
-from ..load import dataset, group_by, median_ms, ordered, partition
+from ..load import dataset, median_ms, partition
 from . import generic
 
 # The block characters of the histogram cells, lowest to highest.
@@ -16,12 +13,6 @@ BARS = "▁▂▃▄▅▆▇█"
 
 def mode(r):
     return (r.get("params") or {}).get("mode", "render")
-
-
-def image_file_name(name):
-    """The name `fcv run --images` gives a case's folder or a variant's picture
-    (bench/runner/case_runner.cpp file_name_for)."""
-    return re.sub(r"[^A-Za-z0-9._@-]", "_", name)
 
 
 def histogram_cell(counts):
@@ -55,35 +46,12 @@ def brush_table(report, technique, records):
                   "Reference time (ms)"], rows, "%s: brushes" % technique, tex="brushes-" + file_stem(technique))
 
 
-def image_strips(report, ctx, records):
-    folder = getattr(ctx, "images_dir", None)
-    if not folder or not os.path.isdir(folder):
-        return
-    strips = []
-    for case, rs in group_by([r for r in records if mode(r) != "brush"], lambda r: r["case"]):
-        cells = []
-        for variant in ordered(r["variant"] for r in rs):
-            rel = os.path.join(image_file_name(case), image_file_name(variant) + ".png")
-            if os.path.isfile(os.path.join(folder, rel)):
-                cells.append((variant, "images/" + rel.replace(os.sep, "/")))
-        if len(cells) > 1:
-            strips.append((case, cells))
-    if not strips:
-        return
-    report.heading(3, "Images")
-    report.text("Each case's pictures side by side, the reference first (peers included where they drew).")
-    for case, cells in strips:
-        report.text("**%s**\n\n| %s |\n|%s\n| %s |" % (
-            case, " | ".join(v for v, _ in cells), "---|" * len(cells),
-            " | ".join("![%s %s](%s)" % (case, v, path) for v, path in cells)))
-
-
 def render(report, ctx, technique, records):
     plain, stability, growth = partition(records, ctx.doc)
     generic.heading(report, ctx, technique)
     generic.summary(report, ctx, technique, plain)
     brush_table(report, technique, plain)
-    image_strips(report, ctx, plain)
+    generic.image_strips(report, ctx, [r for r in plain if mode(r) != "brush"])
     generic.thread_comparison(report, technique, plain)
     generic.stability_sweeps(report, ctx, technique, stability)
     generic.growth_sweeps(report, ctx, technique, growth)
