@@ -215,25 +215,35 @@ def image_file_name(name):
     return re.sub(r"[^A-Za-z0-9._@-]", "_", name)
 
 
-def image_strips(report, ctx, records):
+def saved_picture(ctx, case, variant):
+    """The report-relative path of the picture `fcv run --images` saved for case x variant, or None."""
+    folder = getattr(ctx, "images_dir", None)
+    if not folder:
+        return None
+    rel = os.path.join(image_file_name(case), image_file_name(variant) + ".png")
+    return "images/" + rel.replace(os.sep, "/") if os.path.isfile(os.path.join(folder, rel)) else None
+
+
+def image_strips(report, ctx, records, lead=None, text=None):
     """Each case's pictures side by side (reference first), where the run saved them with
-    `fcv run --images` into the context's images folder."""
+    `fcv run --images` into the context's images folder. `lead(case)` may give (label, path)
+    cells to put first (e.g. the same frame unblurred)."""
     folder = getattr(ctx, "images_dir", None)
     if not folder or not os.path.isdir(folder):
         return
     strips = []
     for case, rs in group_by(records, lambda r: r["case"]):
-        cells = []
+        cells = list(lead(case)) if lead else []
         for variant in ordered(r["variant"] for r in rs):
-            rel = os.path.join(image_file_name(case), image_file_name(variant) + ".png")
-            if os.path.isfile(os.path.join(folder, rel)):
-                cells.append((variant, "images/" + rel.replace(os.sep, "/")))
+            path = saved_picture(ctx, case, variant)
+            if path:
+                cells.append((variant, path))
         if len(cells) > 1:
             strips.append((case, cells))
     if not strips:
         return
     report.heading(3, "Images")
-    report.text("Each case's pictures side by side, the reference first (peers included where they drew).")
+    report.text(text or "Each case's pictures side by side, the reference first (peers included where they drew).")
     for case, cells in strips:
         report.text("**%s**\n\n| %s |\n|%s\n| %s |" % (
             case, " | ".join(v for v, _ in cells), "---|" * len(cells),
