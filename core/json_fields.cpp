@@ -148,6 +148,11 @@ nlohmann::json parse_json(const std::string& text, const std::string& file) {
     const auto p = msg.find("syntax error");
     if (p != std::string::npos) msg = msg.substr(p);
     throw InputError(file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": malformed JSON: " + msg);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond double's range ("1e400") is out_of_range, not parse_error (found writing fuzz/targets).
+    std::string msg = e.what();
+    const auto p = msg.find("] ");
+    throw InputError(file + ": malformed JSON: " + (p == std::string::npos ? msg : msg.substr(p + 2)));
   }
 }
 

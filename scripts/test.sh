@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: installs the Debian packages, builds Release and runs every test, then
 # builds the ASan+UBSan configuration and runs the core, reader, two-level, RBF (OpenCL host
-# included), parcoords, harness and conformance tests under it (CMakePresets.json "sanitize"
+# included), parcoords, sdof, harness and conformance tests under it (CMakePresets.json "sanitize"
 # leaves out the slowest cases and the VTK peers' child processes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,7 +12,17 @@ export OMP_WAIT_POLICY=passive
 bash scripts/build.sh release
 ctest --preset release
 if [ "${FCV_SKIP_SANITIZE:-0}" != 1 ]; then
-  bash scripts/build.sh sanitize fcv fcv_tests_core fcv_tests_datasets fcv_tests_twolevel fcv_tests_rbf fcv_tests_parcoords \
+  bash scripts/build.sh sanitize fcv fcv_tests_core fcv_tests_datasets fcv_tests_twolevel fcv_tests_rbf fcv_tests_parcoords fcv_tests_sdof \
     fcv_tests_harness fcv_tests_conformance
   ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset sanitize
+fi
+
+# ---- short fuzz pass (issue 14, fuzz/README.md): every libFuzzer target of the "fuzz" preset for
+# FCV_FUZZ_SECONDS (default 5) seconds over its committed corpus, which includes the regression
+# inputs of fixed findings; any crash fails the run, except in the targets of FCV_FUZZ_KNOWN_OPEN:
+# by default the four whose open findings are inside VTK 9.1 / netCDF (reports/reliability.md
+# "Open"): they still run and print their result. Needs clang-14 and libclang-rt-14-dev.
+# Skip with FCV_SKIP_FUZZ=1.
+if [ "${FCV_SKIP_FUZZ:-0}" != 1 ]; then
+  FCV_FUZZ_KNOWN_OPEN="${FCV_FUZZ_KNOWN_OPEN-exodus metaimage vtk_legacy vtk_xml}" bash scripts/fuzz.sh all "${FCV_FUZZ_SECONDS:-5}"
 fi

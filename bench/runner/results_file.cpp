@@ -29,6 +29,10 @@ std::vector<std::string> record_problems(const nlohmann::json& r) {
   need(out, r, "", "case", is_string, "a string");
   need(out, r, "", "variant", is_string, "a string");
   need(out, r, "", "technique", is_string, "a string");
+  if (r.contains("failed") && !r.at("failed").is_boolean()) {  // r.value() below would throw nlohmann's type_error
+    out.push_back("failed: expected true or false, got " + r.at("failed").dump());
+    return out;
+  }
   if (r.value("failed", false)) {
     need(out, r, "", "message", is_string, "a string");
     return out;

@@ -104,6 +104,7 @@ void check_budget(const JsonFields& parent, const nlohmann::json& budget) {
 
 // The scene document of a case and the file that anchors its relative paths.
 std::pair<nlohmann::json, std::filesystem::path> case_scene_source(const JsonFields& c, const std::filesystem::path& suite_file) {
+  if (!c.has("scene")) c.fail("scene", "missing required field: a scene file path (relative to the suite) or a scene object");
   const auto& v = c.json().at("scene");
   if (v.is_object()) return {v, suite_file};
   if (!v.is_string()) c.fail("scene", "expected a scene file path (relative to the suite) or a scene object");
@@ -205,7 +206,10 @@ Suite parse_suite_file(const nlohmann::json& j, const std::filesystem::path& fil
     c.warn_unknown({"name", "scene", "override", "variants", "reference", "budget", "sweep", "description",
                     "repeat", "threads", "count_instructions"});
     const std::string name = c.string("name");
-    auto [scene_json, scene_file] = case_scene_source(c, file);
+    // (no structured binding: clang 14, the fuzz preset's compiler, cannot capture one in the lambda below)
+    auto scene_source = case_scene_source(c, file);
+    nlohmann::json& scene_json = scene_source.first;
+    std::filesystem::path& scene_file = scene_source.second;
     if (c.has("override")) apply_override(scene_json, c.child("override").json());
     const JsonFields scene_fields(scene_json, scene_file.string());
     const std::string technique = scene_fields.string("technique");

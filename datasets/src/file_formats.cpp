@@ -62,7 +62,8 @@ std::string format_of_file(const fs::path& path) {
 
 Data read_file_as(const fs::path& path, VoxelKind kind) {
   const std::string format = format_of_file(path);
-  if (!fs::exists(path)) fail_input(path.string(), "no such file");
+  std::error_code ec;
+  if (!fs::exists(path, ec)) fail_input(path.string(), ec ? "cannot access: " + ec.message() : std::string("no such file"));
   if (format == "nrrd") return read_nrrd(path, kind);
   if (format == "metaimage") return read_metaimage(path, kind);
   if (format == "nifti") return read_nifti(path, kind);

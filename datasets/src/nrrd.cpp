@@ -60,7 +60,8 @@ const char* const kIgnoredFields[] = {
 
 Header parse_header(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) fail_input(path.string(), fs::exists(path) ? "cannot read file" : "no such file");
+  std::error_code exists_error;  // non-throwing: an over-long path is "no such file", not a filesystem_error
+  if (!in) fail_input(path.string(), fs::exists(path, exists_error) ? "cannot read file" : "no such file");
   Header h;
   h.file = path;
   std::string line;
@@ -249,6 +250,9 @@ Eigen::Vector3d parse_origin(const Header& h) {
 
 enum class Encoding { Raw, Gzip };
 
+// Deflate's largest expansion is about 1032:1 (zlib's technical notes); 1100 leaves room for gzip framing.
+constexpr std::uint64_t kMaxDeflateRatio = 1100;
+
 struct Layout {
   ValueType type = ValueType::UInt8;
   std::array<int, 3> dims{};
@@ -263,7 +267,10 @@ struct Layout {
 };
 
 Layout parse_layout(const Header& h) {
-  for (const auto& [name, field] : h.fields) {
+  for (const auto& entry : h.fields) {
+    // (no structured binding: clang 14, the fuzz preset's compiler, cannot capture one in the lambdas below)
+    const std::string& name = entry.first;
+    const Field& field = entry.second;
     static const char* const known[] = {"type", "dimension", "sizes", "spacings", "space directions", "space origin",
                                         "endian", "encoding", "data file", "datafile", "line skip", "lineskip",
                                         "byte skip", "byteskip"};
@@ -347,7 +354,10 @@ Layout parse_layout(const Header& h) {
 // The raw sample bytes, exactly l.data_bytes of them, or an InputError saying what is wrong.
 std::vector<char> read_data_bytes(const Header& h, const Layout& l) {
   const std::string where = l.data_file.string() + " (data file of " + h.file.string() + ")";
-  if (!fs::exists(l.data_file)) fail_input(h.file.string(), "data file '" + l.data_file.string() + "' does not exist");
+  std::error_code exists_error;  // non-throwing: an over-long "data file" name is a missing file, not a filesystem_error
+  if (!fs::exists(l.data_file, exists_error)) fail_input(h.file.string(), "data file '" + l.data_file.string() + "' does not exist");
+  if (!fs::is_regular_file(l.data_file))  // a folder or a device: fs::file_size below would throw filesystem_error
+    fail_input(h.file.string(), "data file '" + l.data_file.string() + "' is not a regular file");
   std::ifstream in(l.data_file, std::ios::binary);
   if (!in) fail_input(where, "cannot read file");
   std::uint64_t start = l.attached ? h.data_offset : 0;
@@ -359,7 +369,12 @@ std::vector<char> read_data_bytes(const Header& h, const Layout& l) {
     start = std::uint64_t(in.tellg());
   }
   const std::uint64_t file_bytes = fs::file_size(l.data_file);
-  std::vector<char> data(l.data_bytes);
+  if (l.encoding == Encoding::Gzip && l.data_bytes / kMaxDeflateRatio > (file_bytes > start ? file_bytes - start : 0) + 64)
+    // Checked before allocating: deflate expands at most ~1032:1, so a header claiming more than
+    // that of its stream (a few bytes claiming gigabytes) is short, whatever the stream holds.
+    fail_input(where, "is too short: " + std::to_string(file_bytes > start ? file_bytes - start : 0) +
+                          " bytes of gzip data cannot decompress to the " + std::to_string(l.data_bytes) + " bytes sizes × type need");
+  std::vector<char> data;
   if (l.encoding == Encoding::Raw) {
     if (l.byte_skip == -1) {
       if (file_bytes < start + l.data_bytes)
@@ -375,6 +390,7 @@ std::vector<char> read_data_bytes(const Header& h, const Layout& l) {
                               std::to_string(l.dims[2]) + "×" + std::to_string(byte_size(l.type)) + " need exactly " +
                               std::to_string(l.data_bytes) + " bytes");
     }
+    data.resize(l.data_bytes);  // only now: the file holds exactly that many bytes
     in.seekg(std::streamoff(start));
     in.read(data.data(), std::streamsize(data.size()));
     if (!in) fail_input(where, "read failed after " + std::to_string(in.gcount()) + " bytes");
@@ -388,6 +404,7 @@ std::vector<char> read_data_bytes(const Header& h, const Layout& l) {
     gzclose(gz);
     fail_input(where, "cannot skip to the gzip data");
   }
+  data.resize(l.data_bytes);
   std::uint64_t got = 0;
   while (got < l.data_bytes) {
     const unsigned chunk = unsigned(std::min<std::uint64_t>(l.data_bytes - got, 1u << 30));

@@ -179,7 +179,8 @@ std::string cache_key(const DatasetRef& ref) {
   const auto [base, given] = split_reference(ref.name);
   const DatasetEntry* entry = find_dataset_entry(base);
   if (!entry) {
-    if (fs::exists(ref.name)) return cache_key(DatasetRef{"", ref.name});
+    std::error_code ec;  // a name too long for a path ("File name too long") is no file, not a filesystem_error
+    if (fs::exists(ref.name, ec)) return cache_key(DatasetRef{"", ref.name});
     return "name:" + ref.name;  // fails on load with the proper message
   }
   ProceduralParams merged = parse_parameters(given, ref.name);
@@ -217,7 +218,8 @@ Dataset load_dataset(const std::string& reference) {
   }
   // Not a name: a file, if it exists or looks like a path.
   const fs::path path = reference;
-  if (fs::exists(path) || reference.find('/') != std::string::npos || path.has_extension()) return read_data_file(path);
+  std::error_code ec;  // (the non-throwing overload: an over-long name is no file; found by fuzz/targets/scene)
+  if (fs::exists(path, ec) || reference.find('/') != std::string::npos || path.has_extension()) return read_data_file(path);
   fail_unknown_name(reference);
 }
 

@@ -56,6 +56,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -149,7 +150,8 @@ class CapturedOutput {
 };
 
 void require_file(const fs::path& path) {
-  if (!fs::exists(path)) fail_input(path.string(), "no such file");
+  std::error_code exists_error;  // non-throwing: an over-long path is "no such file", not a filesystem_error
+  if (!fs::exists(path, exists_error)) fail_input(path.string(), "no such file");
   if (!fs::is_regular_file(path)) fail_input(path.string(), "not a regular file");
 }
 
@@ -396,16 +398,22 @@ MetaCompressed check_meta_header(const fs::path& path) {
                                   "' is not supported, expected MET_UCHAR, MET_CHAR, MET_USHORT, MET_SHORT, MET_UINT, MET_INT, MET_FLOAT or MET_DOUBLE");
   int channels = 1;
   if (const auto* ch = field("ElementNumberOfChannels")) channels = std::max(1, std::atoi(ch->first.c_str()));
-  std::uint64_t need = 0;
-  if (__builtin_mul_overflow(voxels, std::uint64_t(tb->second) * std::uint64_t(channels), &need) || need > physical_memory_bytes())
+  std::uint64_t need = 0, held = 0;
+  // the samples are held as float too (as for NRRD, the larger of the two sizes counts)
+  if (__builtin_mul_overflow(voxels, std::uint64_t(tb->second) * std::uint64_t(channels), &need) ||
+      __builtin_mul_overflow(voxels, std::uint64_t(std::max(tb->second, 4)) * std::uint64_t(channels), &held) || held > physical_memory_bytes())
     fail_input(path.string(), "field 'DimSize' (line " + std::to_string(dim_size->second) + "): " + std::to_string(voxels) +
                                   " voxels need more than this machine's memory of " + std::to_string(physical_memory_bytes()) + " bytes");
   const std::string& name = data_file->first;
   if (name == "LOCAL" || name.rfind("LIST", 0) == 0 || name.find('%') != std::string::npos) return {};
   const fs::path raw = fs::path(name).is_absolute() ? fs::path(name) : path.parent_path() / name;
-  if (!fs::exists(raw))
+  std::error_code exists_error;
+  if (!fs::exists(raw, exists_error))
     fail_input(path.string(), "field 'ElementDataFile' (line " + std::to_string(data_file->second) + "): data file '" + raw.string() +
                                   "' does not exist");
+  if (!fs::is_regular_file(raw))  // "ElementDataFile =" (the folder) or a device: fs::file_size would throw filesystem_error
+    fail_input(path.string(), "field 'ElementDataFile' (line " + std::to_string(data_file->second) + "): data file '" + raw.string() +
+                                  "' is not a regular file");
   const auto* compressed = field("CompressedData");
   if (compressed && (compressed->first == "True" || compressed->first == "true")) {
     MetaCompressed out;
@@ -451,10 +459,178 @@ void decompress_meta_data(const MetaCompressed& compressed, vtkDataArray* array,
   }
 }
 
+// ---- header claims, checked before VTK allocates (issue 14): VTK's readers allocate what a
+// header's counts say before reading the values, so a few bytes claiming 10^12 points would
+// allocate terabytes (or die in bad_alloc). fcv rejects a count that the file cannot hold.
+
+// Parses a non-negative integer token; nullopt for anything else (VTK then reports its own error).
+std::optional<std::uint64_t> count_token(const std::string& s) {
+  if (s.empty() || s.size() > 20 || s.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  try {
+    return std::stoull(s);
+  } catch (const std::out_of_range&) {
+    return std::numeric_limits<std::uint64_t>::max();
+  }
+}
+
+std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t r = 0;
+  return __builtin_mul_overflow(a, b, &r) ? std::numeric_limits<std::uint64_t>::max() : r;
+}
+
+std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t r = 0;
+  return __builtin_add_overflow(a, b, &r) ? std::numeric_limits<std::uint64_t>::max() : r;
+}
+
+// Throws when `values` (of 8 bytes at most each, as VTK holds them) exceed `max_values` or this machine's memory.
+void check_claim(const fs::path& path, const std::string& where, const std::string& what, std::uint64_t values, std::uint64_t max_values,
+                 const std::string& why) {
+  const std::uint64_t memory = physical_memory_bytes();
+  if (values > max_values || saturating_mul(values, 8) > memory)
+    fail_input(path.string(), where + ": " + what + " claims " + std::to_string(values) + " values, more than " +
+                                  (values > max_values ? why : "this machine's memory of " + std::to_string(memory) + " bytes holds"));
+}
+
+// Legacy VTK: every count of the header lines (DIMENSIONS, POINTS, CELLS, CELL_TYPES, *_COORDINATES,
+// VERTICES/LINES/POLYGONS/TRIANGLE_STRIPS, POINT_DATA, CELL_DATA, LOOKUP_TABLE, FIELD and its
+// arrays) must fit in the file: at most 8 values per byte (a bit array), plus a little.
+void check_legacy_counts(const fs::path& path) {
+  const std::string text = read_text_file(path);
+  const std::uint64_t max_values = std::uint64_t(text.size()) * 8 + 64;
+  const std::string why = "a file of " + std::to_string(text.size()) + " bytes holds";
+  static const std::map<std::string, std::vector<int>> count_tokens = {
+      // keyword -> tokens that are counts; a negative index marks a count of 3-vectors (POINTS)
+      {"DIMENSIONS", {1, 2, 3}}, {"POINTS", {-1}}, {"CELLS", {1, 2}}, {"CELL_TYPES", {1}}, {"X_COORDINATES", {1}},
+      {"Y_COORDINATES", {1}}, {"Z_COORDINATES", {1}}, {"VERTICES", {1, 2}}, {"LINES", {1, 2}}, {"POLYGONS", {1, 2}},
+      {"TRIANGLE_STRIPS", {1, 2}}, {"POINT_DATA", {1}}, {"CELL_DATA", {1}}, {"LOOKUP_TABLE", {2}}, {"FIELD", {2}},
+      {"COLOR_SCALARS", {2}}, {"INFORMATION", {1}}};
+  static const char* const types[] = {"bit", "char", "unsigned_char", "short", "unsigned_short", "int", "unsigned_int", "long",
+                                      "unsigned_long", "float", "double", "vtkIdType", "vtktypeint64", "vtktypeuint64",
+                                      "vtktypeint32", "vtktypeuint32", "string", "utf8_string", "variant"};
+  std::size_t pos = 0;
+  int line_no = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    ++line_no;
+    const std::size_t len = end - pos;
+    if (len > 0 && len < 512 && std::isalpha(static_cast<unsigned char>(text[pos]))) {
+      std::istringstream ls(text.substr(pos, len));
+      std::vector<std::string> tok;
+      for (std::string t; tok.size() < 6 && ls >> t;) tok.push_back(t);
+      const std::string where = "line " + std::to_string(line_no);
+      if (auto it = count_tokens.find(tok[0]); it != count_tokens.end()) {
+        std::uint64_t product = 1;
+        for (int index : it->second) {
+          const std::size_t i = std::size_t(index < 0 ? -index : index);
+          if (i >= tok.size()) break;
+          const auto n = count_token(tok[i]);
+          if (!n) break;
+          if (tok[0] == "DIMENSIONS") product = saturating_mul(product, *n);
+          else check_claim(path, where, tok[0], index < 0 ? saturating_mul(*n, 3) : *n, max_values, why);
+        }
+        if (tok[0] == "DIMENSIONS") check_claim(path, where, "DIMENSIONS", product, max_values, why);
+      } else if (tok.size() == 4 && std::find_if(std::begin(types), std::end(types), [&](const char* t) { return tok[3] == t; }) != std::end(types)) {
+        // a FIELD array: "name components tuples type"
+        const auto c = count_token(tok[1]), n = count_token(tok[2]);
+        if (c && n) check_claim(path, where, "field array '" + tok[0] + "'", saturating_mul(*c, *n), max_values, why);
+      }
+    }
+    pos = end + 1;
+  }
+}
+
+// VTK XML: the counts of the XML part (NumberOfPoints, NumberOfCells, ..., the extents,
+// NumberOfTuples x NumberOfComponents) must fit in the file, allowing for zlib's ~1032:1 (1100 here)
+// on top of 8 values per byte.
+void check_xml_counts(const fs::path& path) {
+  const std::string text = read_text_file(path);
+  const std::uint64_t max_values = saturating_mul(std::uint64_t(text.size()) * 8, 1100) + 4096;
+  const std::string why = "a file of " + std::to_string(text.size()) + " bytes holds, even compressed";
+  const std::size_t xml_end = std::min(text.size(), text.find("<AppendedData"));
+  auto attribute_values = [&](const std::string& name, auto&& each) {
+    const std::string key = " " + name + "=\"";
+    for (std::size_t p = text.find(key); p < xml_end; p = text.find(key, p + 1)) {
+      const std::size_t start = p + key.size(), close = text.find('"', start);
+      if (close == std::string::npos || close - start > 256) continue;
+      each(text.substr(start, close - start));
+    }
+  };
+  for (const char* name : {"NumberOfPoints", "NumberOfCells", "NumberOfVerts", "NumberOfLines", "NumberOfStrips", "NumberOfPolys", "NumberOfTuples"})
+    attribute_values(name, [&](const std::string& v) {
+      if (const auto n = count_token(v)) check_claim(path, std::string("attribute ") + name, name, saturating_mul(*n, 3), max_values, why);
+    });
+  for (const char* name : {"WholeExtent", "Extent"})
+    attribute_values(name, [&](const std::string& v) {
+      std::istringstream es(v);
+      long long e[6];
+      for (int i = 0; i < 6; ++i)
+        if (!(es >> e[i])) return;
+      std::uint64_t points = 1;
+      for (int a = 0; a < 3; ++a) {
+        if (e[2 * a + 1] < e[2 * a]) return;  // empty: nothing is allocated
+        std::uint64_t d = 0;
+        if (__builtin_sub_overflow(std::uint64_t(e[2 * a + 1]), std::uint64_t(e[2 * a]), &d)) return;
+        points = saturating_mul(points, d + 1);
+      }
+      check_claim(path, std::string("attribute ") + name, name, points, max_values, why);
+    });
+}
+
+// PLOT3D, the layout fcv reads (single grid, 3-D, binary big-endian, float, no IBLANK, no record
+// markers): the xyz file is ni nj nk (int32) then x, y, z of every point; the q file repeats the
+// sizes, then 4 floats (Mach, alpha, Re, time) and 5 values per point.
+std::array<std::uint64_t, 3> plot3d_dims(const fs::path& file, const std::string& which) {
+  std::ifstream in(file, std::ios::binary);
+  unsigned char b[12];
+  if (!in.read(reinterpret_cast<char*>(b), 12))
+    fail_input(file.string(), which + " file: " + std::to_string(fs::file_size(file)) + " bytes, expected at least the 12 of the grid sizes ni nj nk");
+  std::array<std::uint64_t, 3> dims{};
+  for (int a = 0; a < 3; ++a) {
+    const std::int32_t v = std::int32_t(std::uint32_t(b[4 * a]) << 24 | std::uint32_t(b[4 * a + 1]) << 16 | std::uint32_t(b[4 * a + 2]) << 8 | b[4 * a + 3]);
+    if (v <= 0)
+      fail_input(file.string(), which + " file: grid size " + std::to_string(a) + " is " + std::to_string(v) +
+                                    ", expected a positive integer (single grid, binary, big-endian, no record markers)");
+    dims[a] = std::uint64_t(v);
+  }
+  return dims;
+}
+
+void check_plot3d_sizes(const fs::path& xyz, const fs::path& q) {
+  const auto dims = plot3d_dims(xyz, "xyz");
+  const std::uint64_t n = saturating_mul(saturating_mul(dims[0], dims[1]), dims[2]);  // < 2^93: saturates, never wraps
+  const std::uint64_t need = saturating_add(12, saturating_mul(n, 12)), have = fs::file_size(xyz);
+  const std::string grid = std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]);
+  if (have < need)
+    fail_input(xyz.string(), "xyz file: " + std::to_string(have) + " bytes, a single-precision grid of " + grid + " points needs " +
+                                 std::to_string(need));
+  if (q.empty()) return;
+  const auto qdims = plot3d_dims(q, "q");
+  if (qdims != dims)
+    fail_input(q.string(), "q file: grid sizes " + std::to_string(qdims[0]) + "x" + std::to_string(qdims[1]) + "x" + std::to_string(qdims[2]) +
+                               " differ from the xyz file's " + grid);
+  const std::uint64_t qneed = saturating_add(12 + 16, saturating_mul(n, 20)), qhave = fs::file_size(q);
+  if (qhave < qneed)
+    fail_input(q.string(), "q file: " + std::to_string(qhave) + " bytes, the 5 values per point of a " + grid + " grid need " + std::to_string(qneed));
+}
+
+// Runs a VTK reader's Update(): a C++ exception escaping VTK on a malformed file (std::length_error
+// from a std::vector VTK sizes from the file, std::bad_alloc; found by fuzz/targets/vtk_xml) is an
+// InputError naming the file.
+template <typename Algorithm>
+void vtk_update(Algorithm* algorithm, const fs::path& path, const char* what) {
+  try {
+    algorithm->Update();
+  } catch (const std::exception& e) {
+    fail_input(path.string(), std::string(what) + " failed: " + e.what());
+  }
+}
+
 template <typename Reader>
 void update_reader(Reader* reader, const fs::path& path, const char* what) {
   VtkErrors errors(reader);
-  reader->Update();
+  vtk_update(reader, path, what);
   errors.check(path, what);
   if (reader->GetErrorCode() != 0)
     fail_input(path.string(), std::string(what) + " failed: " + vtkErrorCode::GetStringFromErrorCode(reader->GetErrorCode()));
@@ -574,6 +750,7 @@ Data read_vtk_legacy(const fs::path& path, VoxelKind kind) {
     if (first.rfind("# vtk DataFile Version", 0) != 0)
       fail_input(path.string(), "line 1: expected '# vtk DataFile Version x.y' (a legacy VTK file), found '" + first.substr(0, 40) + "'");
   }
+  check_legacy_counts(path);
   // The reader for the DATASET type, used directly: vtkDataSetReader would hide the inner reader,
   // whose complaints about short data ("Error reading ascii data") are warnings, errors here.
   vtkNew<vtkDataSetReader> probe;
@@ -601,7 +778,7 @@ Data read_vtk_legacy(const fs::path& path, VoxelKind kind) {
   VtkErrors errors(reader, VtkErrors::WarningsAreErrors);
   {
     CapturedOutput output;
-    reader->Update();
+    vtk_update(reader.Get(), path, "reading legacy VTK");
     if (!output.messages().empty()) fail_input(path.string(), "reading legacy VTK failed: " + output.messages().front());
   }
   errors.check(path, "reading legacy VTK");
@@ -612,10 +789,11 @@ Data read_vtk_legacy(const fs::path& path, VoxelKind kind) {
 
 Data read_vtk_xml(const fs::path& path, VoxelKind kind) {
   require_file(path);
+  check_xml_counts(path);
   vtkNew<vtkXMLGenericDataObjectReader> reader;
   reader->SetFileName(path.c_str());
   VtkErrors errors(reader);
-  reader->Update();
+  vtk_update(reader.Get(), path, "reading VTK XML");
   errors.check(path, "reading VTK XML");
   vtkDataObject* output = reader->GetOutputDataObject(0);
   if (!output) fail_input(path.string(), "not a VTK XML data set");
@@ -633,13 +811,14 @@ fs::path plot3d_q_file(const fs::path& xyz) {
   }
   candidates.push_back(fs::path(xyz).replace_extension(".q"));
   for (const auto& c : candidates)
-    if (c != xyz && fs::exists(c)) return c;
+    if (std::error_code ec; c != xyz && fs::exists(c, ec)) return c;
   return {};
 }
 
 Mesh read_plot3d(const fs::path& xyz, const fs::path& q) {
   require_file(xyz);
   if (!q.empty()) require_file(q);
+  check_plot3d_sizes(xyz, q);
   vtkNew<vtkMultiBlockPLOT3DReader> reader;
   reader->SetXYZFileName(xyz.c_str());
   if (!q.empty()) reader->SetQFileName(q.c_str());
@@ -683,7 +862,7 @@ Mesh read_exodus(const fs::path& path) {
   reader->GenerateImplicitElementIdArrayOff();
   reader->GenerateImplicitNodeIdArrayOff();
   reader->GenerateFileIdArrayOff();
-  reader->Update();
+  vtk_update(reader.Get(), path, "reading ExodusII");
   errors.check(path, "reading ExodusII");
   // Element blocks are leaves of the multiblock output; several are merged (shared nodes joined).
   std::vector<vtkUnstructuredGrid*> blocks;
