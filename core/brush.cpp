@@ -4,7 +4,10 @@
 // comparisons of the brush formulas and vectorize the block evaluator's loops. It changes no
 // value (only whether a comparison or division may be evaluated speculatively), so the row-wise
 // reference, also here, and every other file including the headers compute the same bits.
+// (GCC only: clang has no per-file optimize pragma and warns about it; the fuzz build uses clang.)
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC optimize("no-trapping-math")
+#endif
 #include "core/brush.h"
 
 #include "core/error.h"
