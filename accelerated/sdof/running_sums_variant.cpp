@@ -10,6 +10,13 @@
 // Frame level: Grouping::Disjoint (fast_blur.h) — objects of equal b whose grown layers do not
 // overlap share one canvas when that costs less than separate canvases; the frame equals the
 // reference's up to float rounding (the blur is linear and the blurred supports are disjoint).
+//
+// Variant "running-sums-per-b" (a design beyond the 2001 paths), the same filter with
+// Grouping::PerBlur: each distinct b blurred once, every object of that b composited (in
+// composition order) onto one canvas, their bounding box. Where objects of equal b overlap it
+// blurs A over B where the reference composites blur(A) over blur(B): the colour sums agree,
+// the coverage does not; the suite measures that. Objects of one b far apart make one canvas of
+// their bounding box, which costs pixels.
 #include "accelerated/sdof/fast_blur.h"
 #include "accelerated/sdof/sdof_variant.h"
 #include "core/parallel.h"
@@ -217,17 +224,25 @@ Image compose_frame_grouped(const Frame& frame, const BoxBlur& blur, Grouping gr
 
 namespace running_sums_detail {
 
+// The running sums with canvases shared per Grouping: Disjoint for "running-sums" (the
+// reference's frame), PerBlur for "running-sums-per-b" (one canvas per distinct b).
 class SdofRunningSums : public SdofBlurVariant {
+ public:
+  explicit SdofRunningSums(Grouping grouping) : grouping_(grouping) {}
+
  protected:
   BoxBlur box_blur() override {
     return [this](Image& canvas, double b) { box_blur_running_sums(canvas, b, threads_); };
   }
   Image compose(const Frame& frame, const BoxBlur& blur, RenderOutput& out) override {
     GroupingStats stats;
-    Image image = compose_frame_grouped(frame, blur, Grouping::Disjoint, &stats);
+    Image image = compose_frame_grouped(frame, blur, grouping_, &stats);
     out.counters["grouped_objects"] = double(stats.grouped_objects);
     return image;
   }
+
+ private:
+  Grouping grouping_;
 };
 
 }  // namespace running_sums_detail
@@ -236,6 +251,11 @@ FCV_REGISTER_VARIANT_FOR_MODES(sdof_running_sums, "sdof", "running-sums",
                                "separable running sums in double (cost per pixel independent of b), column blocks, "
                                "disjoint objects of equal b on shared canvases",
                                false, std::vector<std::string>{"render"},
-                               [] { return std::make_unique<running_sums_detail::SdofRunningSums>(); });
+                               [] { return std::make_unique<running_sums_detail::SdofRunningSums>(Grouping::Disjoint); });
+FCV_REGISTER_VARIANT_FOR_MODES(sdof_running_sums_per_b, "sdof", "running-sums-per-b",
+                               "running sums, each distinct b blurred once on one canvas of all its objects (differs "
+                               "from the reference where objects of equal b overlap)",
+                               false, std::vector<std::string>{"render"},
+                               [] { return std::make_unique<running_sums_detail::SdofRunningSums>(Grouping::PerBlur); });
 
 }  // namespace fcv::sdof

@@ -1,15 +1,13 @@
 // The frame loop every accelerated sdof variant and peer shares: prepare() loads the scene
 // (load_sdof_scene: the application's frame, blurs assigned; untimed), render() composes one
 // frame (sdof_frame.h compose_frame: blurred context first, sharp objects over) with the
-// variant's box filter. Counters: the reference's (objects, distinct_blurs, blurred_pixels,
-// max_blur) and canvases_blurred (fewer than the blurred objects where canvases are shared).
+// variant's box filter. Counters: the reference's (add_frame_counters: objects, distinct_blurs,
+// blurred_pixels, max_blur) and canvases_blurred (fewer than the blurred objects where canvases are shared).
 #pragma once
 #include "core/registry.h"
 #include "reference/sdof/sdof_frame.h"
 #include "reference/sdof/sdof_scene.h"
 
-#include <algorithm>
-#include <set>
 
 namespace fcv::sdof {
 
@@ -31,16 +29,7 @@ class SdofBlurVariant : public Variant {
       blur(canvas, b);
     }, out);
     // The reference's counters (reference/sdof/sdof_reference.cpp), and the blurs run.
-    std::set<double> distinct;
-    double max_blur = 0;
-    for (const Object& o : scene_.frame.objects) {
-      distinct.insert(o.blur);
-      max_blur = std::max(max_blur, o.blur);
-    }
-    out.counters["objects"] = double(scene_.frame.objects.size());
-    out.counters["distinct_blurs"] = double(distinct.size());
-    out.counters["blurred_pixels"] = blurred_pixels;
-    out.counters["max_blur"] = max_blur;
+    add_frame_counters(scene_.frame, blurred_pixels, out.counters);
     out.counters["canvases_blurred"] = canvases;
     out.details = scene_.details;
     finish(out);

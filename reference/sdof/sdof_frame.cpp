@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <set>
 
 namespace fcv::sdof {
 
@@ -87,6 +88,19 @@ std::vector<std::size_t> composition_order(const Frame& frame) {
     return !oa.background && oa.blur > ob.blur;
   });
   return order;
+}
+
+void add_frame_counters(const Frame& frame, double blurred_pixels, std::map<std::string, double>& counters) {
+  std::set<double> distinct;
+  double max_blur = 0;
+  for (const Object& o : frame.objects) {
+    distinct.insert(o.blur);
+    max_blur = std::max(max_blur, o.blur);
+  }
+  counters["objects"] = double(frame.objects.size());
+  counters["distinct_blurs"] = double(distinct.size());
+  counters["blurred_pixels"] = blurred_pixels;
+  counters["max_blur"] = max_blur;
 }
 
 Image compose_frame(const Frame& frame, const BoxBlur& blur) { return compose_frame(frame, blur, nullptr); }

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,10 @@ Image compose_frame(const Frame& frame, const BoxBlur& blur, const CanvasInspect
 struct BlurSpill {
   double own_mass = 0, outside_mass = 0, neighbour_mass = 0;
 };
+// The counters every sdof variant records for a frame: objects, distinct_blurs, max_blur, and
+// blurred_pixels (the canvas pixels the variant blurred, which it counts as it goes).
+void add_frame_counters(const Frame& frame, double blurred_pixels, std::map<std::string, double>& counters);
+
 std::vector<int> footprint_counts(const Frame& frame);
 BlurSpill blur_spill(const Canvas& sharp, const Canvas& blurred, const std::vector<int>& footprint, int frame_width);
 

@@ -10,7 +10,6 @@
 #include "reference/sdof/sdof_scene.h"
 
 #include <algorithm>
-#include <set>
 
 namespace fcv::sdof {
 
@@ -39,16 +38,7 @@ class SdofReference : public Variant {
       spill.neighbour_mass += one.neighbour_mass;
     };
     out.image = compose_frame(s_.frame, blur, measure);
-    std::set<double> distinct;
-    double max_blur = 0;
-    for (const Object& o : s_.frame.objects) {
-      distinct.insert(o.blur);
-      max_blur = std::max(max_blur, o.blur);
-    }
-    out.counters["objects"] = double(s_.frame.objects.size());
-    out.counters["distinct_blurs"] = double(distinct.size());
-    out.counters["blurred_pixels"] = blurred_pixels;
-    out.counters["max_blur"] = max_blur;
+    add_frame_counters(s_.frame, blurred_pixels, out.counters);
     // Blurring needs space (§6.4.2): the share of the blurred objects' alpha that lands outside
     // their own sharp footprint, and of it on other objects' footprints (over their neighbours).
     out.counters["spill_outside_fraction"] = spill.own_mass > 0 ? spill.outside_mass / spill.own_mass : 0.0;
