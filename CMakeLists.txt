@@ -78,8 +78,10 @@ set_source_files_properties(core/brush.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION
 add_library(fcv_core STATIC ${FCV_CORE_SOURCES})
 target_include_directories(fcv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(fcv_core PUBLIC FCV_VERSION="${PROJECT_VERSION}" FCV_SOURCE_ROOT="${FCV_SOURCE_ROOT}")
+# Text (core/text_layer.cpp) is drawn with FreeType.
+find_package(Freetype REQUIRED)
 target_link_libraries(fcv_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb
-  OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
+  OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util Freetype::Freetype)
 
 # ---- datasets: readers, procedural generators, the name registry
 file(GLOB FCV_DATASET_SOURCES CONFIGURE_DEPENDS datasets/src/*.cpp)

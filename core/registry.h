@@ -6,7 +6,9 @@
 #pragma once
 #include "core/geometry.h"
 #include "core/image.h"
+#include "core/mesh.h"
 #include "core/scene.h"
+#include "core/voxel_grid.h"
 
 #include <nlohmann/json.hpp>
 
@@ -29,6 +31,11 @@ struct RenderOutput {
   std::vector<double> field;                   // "field" (RBF): values at the case's sample points
   std::vector<double> rows;                    // "rows": one value per table row or mesh cell (a DOI column)
   std::string rows_name = "doi";               // the column name `rows` is written under
+  // When `rows` are a mesh's cells (or points): that mesh, so that `fcv render --out x.vtu` writes
+  // it with `rows` as an attribute (ParaView opens it); null for rows of a table.
+  std::shared_ptr<const Mesh> rows_mesh;
+  bool rows_at_points = false;
+  VoxelGrid grid;                              // "grid": a mesh resampled to voxels (cell per voxel, attributes, DOI)
   std::vector<Polyline> polylines;             // "polylines": streamlines and other lines
   std::vector<Box> boxes;                      // "boxes": a layout
   std::map<std::string, double> counters;      // work done: voxels_processed, gaussians_evaluated, ...

@@ -50,6 +50,11 @@ struct ProceduralTable {
 };
 ProceduralTable procedural_table_from_params(const ProceduralParams& params, const std::string& where = "");
 
+// The uniform numbers of every procedural generator: a number in [0, 1) for (seed, stream,
+// column, row), splitmix64 of the packed key, so that any element is computed on its own
+// (parallel generation, results independent of the thread count).
+double procedural_uniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t column, std::uint64_t row);
+
 // Registry entries of every procedural data set (with their default parameters).
 std::vector<DatasetEntry> procedural_entries();
 bool is_procedural(const std::string& name);

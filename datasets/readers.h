@@ -8,6 +8,7 @@
 #pragma once
 #include "core/dataset.h"
 #include "core/geometry.h"
+#include "core/voxel_grid.h"
 
 #include <array>
 #include <cstdint>
@@ -69,6 +70,9 @@ Data read_file_as(const std::filesystem::path& path, VoxelKind kind);
 // VTK XML image data; the array is named after the volume and kept in its source type.
 void write_vti(const Volume& volume, const std::filesystem::path& path);
 void write_vti(const LabelVolume& labels, const std::filesystem::path& path);
+// A mesh resampled to voxels (core/voxel_grid.h) as VTK XML image data: "cell_id" (Int32, -1
+// outside) and every array of the grid (Float32), at the voxel centres (point data).
+void write_vti(const VoxelGrid& grid, const std::filesystem::path& path);
 // Detached NRRD header plus "<stem>.raw" beside it, in the source value type, little-endian.
 void write_nhdr(const Volume& volume, const std::filesystem::path& path);
 void write_nhdr(const LabelVolume& labels, const std::filesystem::path& path);

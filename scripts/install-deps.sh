@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 BROWSER_PEER="${FCV_BROWSER_PEER:-1}"
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
-  libvtk9-dev libembree-dev libopenimageio-dev openimageio-tools libopencv-core-dev libopencv-imgproc-dev fonts-dejavu-core jq clang-14 libclang-rt-14-dev
+  libvtk9-dev libembree-dev libopenimageio-dev openimageio-tools libopencv-core-dev libopencv-imgproc-dev fonts-dejavu-core libgraphviz-dev jq clang-14 libclang-rt-14-dev
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
   libbenchmark-dev libgtest-dev libgmock-dev libvolpack1-dev libeigen3-dev libtbb-dev
   nlohmann-json3-dev libcli11-dev zlib1g-dev python3 python3-matplotlib xvfb xauth valgrind

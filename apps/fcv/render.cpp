@@ -39,25 +39,36 @@ Case single_case(const RenderOptions& o) {
 }
 
 // The output kind a file extension writes: .png/.exr the image, .csv the rows (a DOI column),
-// .vtp the polylines, .json the boxes of a layout.
+// .vtu the rows as an attribute of their mesh, .vtp the polylines, .json the boxes of a layout,
+// .vti a resampled grid.
 std::string kind_of_output_file(const std::string& file) {
   const auto ext = std::filesystem::path(file).extension();
   if (ext == ".png" || ext == ".exr") return "image";
-  if (ext == ".csv") return "rows";
+  if (ext == ".csv" || ext == ".vtu") return "rows";
+  if (ext == ".vti") return "grid";
   if (ext == ".vtp") return "polylines";
   if (ext == ".json") return "boxes";
-  fail_input(file, "--out: expected .png or .exr (image), .csv (per-row values), .vtp (polylines) or .json (boxes)");
+  fail_input(file, "--out: expected .png or .exr (image), .csv or .vtu (per-row values), .vtp (polylines), .json (boxes) or .vti (grid)");
 }
 
 void check_output_present(const RenderOutput& out, const std::string& file, const std::string& variant) {
   const std::string kind = kind_of_output_file(file);
   if (!find_output_kind(kind)->present(out)) fail_input(file, "--out: variant '" + variant + "' produced no " + kind + " output");
+  if (std::filesystem::path(file).extension() == ".vtu" && !out.rows_mesh)
+    fail_input(file, "--out: variant '" + variant + "' gave rows of a table, not of a mesh: write them as .csv");
 }
 
 void write_output(const RenderOutput& out, const std::string& file) {
   const std::string kind = kind_of_output_file(file);
   if (kind == "image") {
     write_image(out.image, file);
+  } else if (kind == "rows" && std::filesystem::path(file).extension() == ".vtu") {
+    Mesh mesh = *out.rows_mesh;
+    auto& site = out.rows_at_points ? mesh.point_data : mesh.cell_data;
+    site.push_back(Attribute{out.rows_name, 1, out.rows});
+    write_vtu(mesh, file);
+  } else if (kind == "grid") {
+    write_vti(out.grid, file);
   } else if (kind == "rows") {
     Table t;
     t.columns.push_back(Column{out.rows_name, true, out.rows, {}});
@@ -109,7 +120,7 @@ CommandRegistrar reg_render(40, [](CLI::App& app) {
   auto* c = app.add_subcommand("render", "render one scene with one variant");
   c->add_option("scene", o->scene, "scene file (JSON)")->required();
   c->add_option("--variant", o->variant, "variant name (fcv list variants); default: the scene's reference (\"reference\", or its \"reference\" field)");
-  c->add_option("--out", o->out, "output file, once per output kind: .png/.exr image, .csv per-row values (DOI), .vtp polylines, .json boxes");
+  c->add_option("--out", o->out, "output file, once per output kind: .png/.exr image, .csv per-row values (DOI) or .vtu (those values on their mesh), .vtp polylines, .json boxes, .vti resampled grid");
   c->add_option("--metrics", o->metrics, "write one result record (time, error against the reference) as JSON");
   c->add_option("--repeat", o->repeat, "timed frames after the first (default 0: the first frame's time)")
       ->check(CLI::NonNegativeNumber);

@@ -2,6 +2,7 @@
 
 #include "bench/runner/error_metrics.h"
 #include "bench/runner/instructions.h"
+#include "bench/runner/previews.h"
 #include "bench/runner/timing.h"
 #include "core/error.h"
 #include "core/registry.h"
@@ -99,8 +100,11 @@ void count_case_instructions(const Case& c, std::vector<Slot>& slots) {
 void write_images(const Case& c, const std::vector<Slot>& slots, const std::filesystem::path& dir) {
   const auto case_dir = dir / file_name_for(c.name);
   std::filesystem::create_directories(case_dir);
-  for (const auto& s : slots)
-    if (s.ok() && !s.first.image.pixels.empty()) write_image(s.first.image, case_dir / (file_name_for(s.name) + ".png"));
+  for (const auto& s : slots) {
+    if (!s.ok()) continue;
+    const Image picture = preview_picture(s.first);  // the image, or a picture of a grid or layout
+    if (!picture.pixels.empty()) write_image(picture, case_dir / (file_name_for(s.name) + ".png"));
+  }
 }
 
 }  // namespace

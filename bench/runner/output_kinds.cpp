@@ -189,6 +189,60 @@ NonFinite boxes_nonfinite(const RenderOutput& o) {
   return nf;
 }
 
+// ---- grid
+
+NonFinite grid_nonfinite(const RenderOutput& o) {
+  NonFinite nf;
+  for (const auto& a : o.grid.arrays)
+    for (std::size_t i = 0; i < a.values.size(); ++i) {
+      const std::size_t voxel = i / std::size_t(std::max(a.components, 1));
+      const bool outside = voxel < o.grid.cell.size() && o.grid.cell[voxel] == kOutsideCell;
+      if (!std::isfinite(a.values[i]) && !outside && nf.count++ == 0) nf.first = "array '" + a.name + "' voxel " + str(voxel);
+    }
+  return nf;
+}
+
+// Cells per voxel: mismatches away from ties (the error) and at ties (a convention, counted
+// apart); arrays paired by name: the largest and the RMS difference over voxels inside both.
+nlohmann::json grid_error(const RenderOutput& reference, const RenderOutput& test) {
+  const VoxelGrid& r = reference.grid;
+  const VoxelGrid& t = test.grid;
+  if (r.dims != t.dims)
+    throw InputError("grid error: the variant's grid is " + str(std::size_t(t.dims[0])) + "x" + str(std::size_t(t.dims[1])) + "x" +
+                     str(std::size_t(t.dims[2])) + ", the reference's " + str(std::size_t(r.dims[0])) + "x" +
+                     str(std::size_t(r.dims[1])) + "x" + str(std::size_t(r.dims[2])));
+  if (r.cell.size() != t.cell.size()) throw InputError("grid error: the variant's grid has no cell per voxel");
+  const bool ties = r.tie.size() == r.cell.size();
+  std::size_t off_tie = 0, at_tie = 0, tie_voxels = 0;
+  for (std::size_t v = 0; v < r.cell.size(); ++v) {
+    const bool tie = ties && r.tie[v];
+    tie_voxels += tie;
+    if (r.cell[v] != t.cell[v]) ++(tie ? at_tie : off_tie);
+  }
+  double worst = 0, sum_sq = 0;
+  std::size_t n = 0;
+  for (const auto& ra : r.arrays) {
+    const GridArray* ta = t.find(ra.name);
+    if (!ta || ta->values.size() != ra.values.size() || ta->components != ra.components)
+      throw InputError("grid error: the variant's grid has no array '" + ra.name + "' of the reference's size");
+    const std::size_t k = std::size_t(std::max(ra.components, 1));
+    for (std::size_t i = 0; i < ra.values.size(); ++i) {
+      const std::size_t voxel = i / k;
+      if (r.cell[voxel] == kOutsideCell || t.cell[voxel] == kOutsideCell) continue;
+      const double d = std::abs(double(ra.values[i]) - double(ta->values[i]));
+      worst = max_keep_nan(worst, d);
+      sum_sq += d * d;
+      ++n;
+    }
+  }
+  const double voxels = double(std::max<std::size_t>(r.cell.size(), 1));
+  return {{"cell_mismatch_fraction", double(off_tie) / voxels},
+          {"tie_mismatch_fraction", double(at_tie) / voxels},
+          {"tie_fraction", double(tie_voxels) / voxels},
+          {"array_max_abs", worst},
+          {"array_rmse", n ? std::sqrt(sum_sq / double(n)) : 0.0}};
+}
+
 std::vector<OutputKind> make_kinds() {
   const MetricInfo psnr{"psnr_db", "dB", true, true, kPsnrCeiling};
   auto lower = [](const char* name, const char* unit) { return MetricInfo{name, unit, false, false, 0}; };
@@ -210,6 +264,10 @@ std::vector<OutputKind> make_kinds() {
       {"boxes", "mean_displacement",
        {lower("mean_displacement", "px"), lower("max_displacement", "px")},
        [](const RenderOutput& o) { return !o.boxes.empty(); }, boxes_nonfinite, boxes_error},
+      {"grid", "cell_mismatch_fraction",
+       {lower("cell_mismatch_fraction", ""), lower("tie_mismatch_fraction", ""), lower("tie_fraction", ""),
+        lower("array_max_abs", "value"), lower("array_rmse", "value")},
+       [](const RenderOutput& o) { return !o.grid.cell.empty(); }, grid_nonfinite, grid_error},
   };
 }
 

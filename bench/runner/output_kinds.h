@@ -12,6 +12,10 @@
 //   polylines  mean_distance and hausdorff between the two sets of lines (each vertex to the
 //              nearest segment of the other set, both ways), line_count_rel
 //   boxes      boxes paired by id: mean_displacement, max_displacement of their centres
+//   grid       a mesh resampled to voxels (core/voxel_grid.h): cell_mismatch_fraction (voxels whose
+//              cell differs, away from the reference's face ties), tie_mismatch_fraction (differing
+//              at ties: a convention), tie_fraction; array_max_abs and array_rmse over the arrays
+//              paired by name, at voxels inside the mesh in both
 #pragma once
 #include "core/registry.h"
 

@@ -3,6 +3,7 @@
 // exact function value at its centre (point sampling); phantom-spheres and phantom-labels
 // optionally supersample (aa=N: N^3 samples per voxel, mean density / majority label).
 #include "datasets/procedural.h"
+#include "datasets/procedural_meshes.h"
 
 #include "datasets/param_reader.h"
 
@@ -48,6 +49,10 @@ const Generator kGenerators[] = {
      "rows, dims, mix, seed, nan (fraction of NaN cells), text=1 adds a text column 'id'; for stability cases: "
      "distinct=N (row i repeats row i mod N, plus jitter times a uniform in [-1/2, 1/2)), constant=K (the last K "
      "columns are 0.5: zero range)"},
+    {"flow", "mesh",
+     "jittered tetrahedral mesh of a box with an analytic velocity and scalars (datasets/flow_fields.h): "
+     "see `fcv list datasets` parameters"},
+    {"plant", "mesh", "wire-frame model of a process plant whose named parts anchor process instruments"},
 };
 
 const Generator* find_generator(const std::string& name) {
@@ -163,6 +168,10 @@ double table_uniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t col
 
 }  // namespace
 
+double procedural_uniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t column, std::uint64_t row) {
+  return table_uniform(seed, stream, column, row);
+}
+
 ProceduralTable procedural_table_from_params(const ProceduralParams& params, const std::string& where) {
   ParamReader r(params, "table", where);
   ProceduralTable t;
@@ -221,6 +230,20 @@ double ProceduralTable::value_chain_next(double x, int k, std::size_t row) const
 namespace {
 }  // namespace
 
+namespace {
+// The canonical parameters of a procedural mesh's defaults (generated once: the defaults are
+// small); empty while its generator is missing.
+std::string procedural_mesh_defaults(const std::string& name) {
+  std::string canonical;
+  try {
+    if (name == "flow") make_procedural_flow({}, name, &canonical);
+    else make_procedural_plant({}, name, &canonical);
+  } catch (const InputError&) {
+  }
+  return canonical;
+}
+}  // namespace
+
 std::vector<DatasetEntry> procedural_entries() {
   std::vector<DatasetEntry> out;
   for (const auto& g : kGenerators) {
@@ -236,6 +259,7 @@ std::vector<DatasetEntry> procedural_entries() {
     else if (n == "ramp") e.parameters = ramp_from_params({}).parameters;
     else if (n == "marschner-lobb") e.parameters = marschner_lobb_from_params({}).parameters;
     else if (n == "table") e.parameters = procedural_table_from_params({}).parameters;
+    else if (n == "flow" || n == "plant") e.parameters = procedural_mesh_defaults(n);
     else e.parameters = basins_from_params({}, n).parameters;
     out.push_back(std::move(e));
   }
@@ -283,6 +307,12 @@ Dataset make_procedural(const std::string& name_in, const ProceduralParams& para
     const ProceduralTable t = procedural_table_from_params(params, where);
     finish(t.parameters);
     ds.data = t.generate(ds.name);
+  } else if (name == "flow" || name == "plant") {
+    std::string canonical;
+    Mesh mesh = name == "flow" ? make_procedural_flow(params, where, &canonical) : make_procedural_plant(params, where, &canonical);
+    finish(canonical);
+    mesh.name = ds.name;
+    ds.data = std::move(mesh);
   } else {  // basins, basins-labels
     const Basins b = basins_from_params(params, name, where);
     finish(b.parameters);

@@ -8,6 +8,7 @@
 #include "core/files.h"
 #include "core/text.h"
 #include "datasets/readers.h"
+#include "datasets/vtk_mesh.h"
 
 #include <vtkAOSDataArrayTemplate.h>
 #include <vtkAlgorithm.h>
@@ -26,6 +27,8 @@
 #include <vtkExodusIIReader.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
+#include <vtkFloatArray.h>
+#include <vtkIntArray.h>
 #include <vtkImageData.h>
 #include <vtkMetaImageReader.h>
 #include <vtkMultiBlockDataSet.h>
@@ -901,6 +904,32 @@ void write_vti(const LabelVolume& labels, const fs::path& path) {
   write_xml<vtkXMLImageDataWriter>(image, path);
 }
 
+void write_vti(const VoxelGrid& grid, const fs::path& path) {
+  if (path.extension() != ".vti") fail_input(path.string(), "expected a .vti file name");
+  if (grid.cell.size() != grid.voxels() || grid.voxels() == 0) fail_input(path.string(), "the grid has no cell per voxel");
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(grid.dims[0], grid.dims[1], grid.dims[2]);
+  image->SetSpacing(grid.spacing[0], grid.spacing[1], grid.spacing[2]);
+  image->SetOrigin(grid.origin[0], grid.origin[1], grid.origin[2]);
+  vtkNew<vtkIntArray> cells;
+  cells->SetName("cell_id");
+  cells->SetNumberOfValues(vtkIdType(grid.cell.size()));
+  for (std::size_t v = 0; v < grid.cell.size(); ++v) cells->SetValue(vtkIdType(v), grid.cell[v]);
+  image->GetPointData()->AddArray(cells);
+  for (const auto& a : grid.arrays) {
+    if (a.values.size() != grid.voxels() * std::size_t(std::max(a.components, 1)))
+      fail_input(path.string(), "array '" + a.name + "' has " + std::to_string(a.values.size()) + " values for " +
+                                    std::to_string(grid.voxels()) + " voxels");
+    vtkNew<vtkFloatArray> array;
+    array->SetName(a.name.c_str());
+    array->SetNumberOfComponents(a.components);
+    array->SetNumberOfTuples(vtkIdType(grid.voxels()));
+    std::copy(a.values.begin(), a.values.end(), array->GetPointer(0));
+    image->GetPointData()->AddArray(array);
+  }
+  write_xml<vtkXMLImageDataWriter>(image, path);
+}
+
 void write_vts(const Mesh& mesh, const fs::path& path) {
   if (path.extension() != ".vts") fail_input(path.string(), "expected a .vts file name");
   if (!mesh.is_structured()) fail_input(path.string(), "a .vts file holds a curvilinear (structured) grid; this mesh is unstructured: use .vtu");
@@ -912,10 +941,8 @@ void write_vts(const Mesh& mesh, const fs::path& path) {
   write_xml<vtkXMLStructuredGridWriter>(grid, path);
 }
 
-void write_vtu(const Mesh& mesh, const fs::path& path) {
-  if (path.extension() != ".vtu") fail_input(path.string(), "expected a .vtu file name");
-  mesh.validate(path.string());
-  vtkNew<vtkUnstructuredGrid> grid;
+vtkSmartPointer<vtkUnstructuredGrid> mesh_to_vtk(const Mesh& mesh) {
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
   grid->SetPoints(points_of(mesh));
   vtkNew<vtkIdTypeArray> offsets, connectivity;
   vtkNew<vtkUnsignedCharArray> types;
@@ -942,7 +969,13 @@ void write_vtu(const Mesh& mesh, const fs::path& path) {
   cells->SetData(offsets, connectivity);
   grid->SetCells(types, cells);
   add_attributes(mesh, grid);
-  write_xml<vtkXMLUnstructuredGridWriter>(grid, path);
+  return grid;
+}
+
+void write_vtu(const Mesh& mesh, const fs::path& path) {
+  if (path.extension() != ".vtu") fail_input(path.string(), "expected a .vtu file name");
+  mesh.validate(path.string());
+  write_xml<vtkXMLUnstructuredGridWriter>(mesh_to_vtk(mesh), path);
 }
 
 void write_vtp(const std::vector<Polyline>& lines, const fs::path& path) {

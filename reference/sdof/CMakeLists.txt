@@ -3,6 +3,3 @@
 # (an object library's objects reach only the targets that link it directly).
 target_link_libraries(fcv_reference_sdof PUBLIC fcv_reference_twolevel)
 set_property(GLOBAL APPEND PROPERTY FCV_LIBS_OF_sdof fcv_reference_twolevel)
-# Text layers (text_layer.cpp) are drawn with FreeType.
-find_package(Freetype REQUIRED)
-target_link_libraries(fcv_reference_sdof PUBLIC Freetype::Freetype)

@@ -13,7 +13,7 @@
 #include "core/draw2d.h"
 #include "core/image.h"
 #include "reference/sdof/sdof_frame.h"
-#include "reference/sdof/text_layer.h"
+#include "core/text_layer.h"
 
 #include <array>
 #include <string>

@@ -9,7 +9,9 @@
 
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cstdio>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -108,6 +110,37 @@ TEST(RenderExit, ABrokenBudgetExitsOneAndStillWritesTheRecord) {
   std::ofstream(dir / "easy.json") << R"({"technique": "toy", "dataset": "gaussian-blob:size=8", "radius": 7, "image": [24, 24],
                                          "budget": {"psnr_db_min": 20}})";
   EXPECT_EQ(run(FCV_FIXTURES_EXE, "render '" + (dir / "easy.json").string() + "' --variant fast --metrics '" + (dir / "e.json").string() + "'").status, 0);
+}
+
+TEST(RunCaseTimeout, AHangingOrCrashingCaseBecomesFailedRecordsAndTheRunGoesOn) {
+  const fs::path dir = fresh("case_timeout");
+  std::ofstream(dir / "suite.json") << R"({"name": "misbehaving", "repeat": 1, "cases": [
+      {"name": "fine", "scene": {"technique": "toy", "dataset": "gaussian-blob:size=8", "radius": 5, "image": [16, 16]},
+       "budget": {"psnr_db_min": 20}},
+      {"name": "hangs", "scene": {"technique": "toy", "dataset": "gaussian-blob:size=8", "radius": 5, "image": [16, 16], "stall_s": 120},
+       "budget": {"psnr_db_min": 20}},
+      {"name": "crashes", "scene": {"technique": "toy", "dataset": "gaussian-blob:size=8", "radius": 5, "image": [16, 16], "abort": true},
+       "budget": {"psnr_db_min": 20}},
+      {"name": "fine-after", "scene": {"technique": "toy", "dataset": "gaussian-blob:size=8", "radius": 6, "image": [16, 16]},
+       "budget": {"psnr_db_min": 20}}]})";
+  const auto start = std::chrono::steady_clock::now();
+  const CommandRun r = run(FCV_FIXTURES_EXE, "run '" + (dir / "suite.json").string() + "' --case-timeout 3 --out '" + (dir / "r.json").string() + "'");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.status, 1) << r.output;  // failed records: the run's check fails, but it finishes
+  EXPECT_LT(seconds, 60) << "the 120 s stall was not cut at 3 s";
+  const auto results = nlohmann::json::parse(slurp(dir / "r.json"));
+  std::map<std::string, std::string> failure;  // case/variant -> failure ("" when it ran)
+  for (const auto& rec : results["records"])
+    failure[rec["case"].get<std::string>() + "/" + rec["variant"].get<std::string>()] = rec.value("failure", std::string());
+  EXPECT_EQ(failure["fine/fast"], "");
+  EXPECT_EQ(failure["hangs/fast"], "timeout");
+  EXPECT_EQ(failure["hangs/reference"], "timeout");  // the case's process is killed as a whole
+  EXPECT_EQ(failure["crashes/fast"], "crash");
+  EXPECT_EQ(failure["fine-after/fast"], "");
+  EXPECT_EQ(results["settings"]["case_timeout_s"], 3);
+  for (const auto& rec : results["records"]) {
+    if (rec["case"] == "fine" || rec["case"] == "fine-after") EXPECT_TRUE(rec["within_budget"].get<bool>()) << rec.dump();
+  }
 }
 
 }  // namespace

@@ -123,6 +123,27 @@ TEST(OutputKinds, BoxesPairByIdAndCountsMustMatch) {
   EXPECT_THROW(compare_outputs(ref, test, {"boxes"}), InputError);
 }
 
+TEST(OutputKinds, GridCountsCellMismatchesApartFromTiesAndComparesArraysInside) {
+  RenderOutput ref, test;
+  ref.grid.dims = test.grid.dims = {4, 1, 1};
+  ref.grid.cell = {0, 1, 1, kOutsideCell};
+  ref.grid.tie = {0, 1, 0, 0};                      // voxel 1 lies on the face of cells 0 and 1
+  test.grid.cell = {0, 0, 2, kOutsideCell};          // voxel 1 differs at a tie, voxel 2 away from one
+  ref.grid.arrays = {GridArray{"p", 1, {1.0f, 2.0f, 3.0f, NAN}}};
+  test.grid.arrays = {GridArray{"p", 1, {1.5f, 2.0f, 3.0f, NAN}}};  // NaN outside is no error
+  const ErrorResult r = compare_outputs(ref, test, {"grid"});
+  EXPECT_EQ(r.nonfinite.count, 0u);
+  EXPECT_NEAR(r.values["cell_mismatch_fraction"].get<double>(), 0.25, 1e-12);
+  EXPECT_NEAR(r.values["tie_mismatch_fraction"].get<double>(), 0.25, 1e-12);
+  EXPECT_NEAR(r.values["tie_fraction"].get<double>(), 0.25, 1e-12);
+  EXPECT_NEAR(r.values["array_max_abs"].get<double>(), 0.5, 1e-7);
+  EXPECT_NEAR(r.values["array_rmse"].get<double>(), std::sqrt(0.25 / 3), 1e-7);
+  test.grid.arrays[0].values[2] = NAN;  // NaN inside the mesh: a non-finite output
+  EXPECT_EQ(compare_outputs(ref, test, {"grid"}).nonfinite.count, 1u);
+  test.grid.dims = {2, 2, 1};
+  EXPECT_THROW(compare_outputs(ref, test, {"grid"}), InputError);
+}
+
 TEST(OutputKinds, RowsCountMismatchesBeyondTolerance) {
   RenderOutput ref, test;
   ref.rows = {0, 0.25, 0.5, 1};

@@ -10,7 +10,7 @@
 #include "reference/sdof/app_drawing.h"
 #include "reference/sdof/applications.h"
 #include "reference/sdof/chess.h"
-#include "reference/sdof/text_layer.h"
+#include "core/text_layer.h"
 #include "tests/common/input_error.h"
 #include "tests/common/test_files.h"
 
@@ -54,7 +54,7 @@ TEST(SdofApplications, Registered) {
 }
 
 TEST(SdofApplications, TextLayerIsPremultipliedAndHasTheChessGlyphs) {
-  const sdof::TextLayer a = sdof::render_text_layer("A", 20, {1.0f, 0.5f, 0.0f, 0.8f});
+  const TextLayer a = render_text_layer("A", 20, {1.0f, 0.5f, 0.0f, 0.8f});
   ASSERT_GT(a.layer.width, 0);
   EXPECT_LT(a.dy, 0);  // above the baseline
   double max_alpha = 0;
@@ -68,11 +68,11 @@ TEST(SdofApplications, TextLayerIsPremultipliedAndHasTheChessGlyphs) {
     }
   EXPECT_NEAR(max_alpha, 0.8, 1e-6);
   // two different chess symbols draw different shapes (not the font's .notdef box twice)
-  const sdof::TextLayer king = sdof::render_text_layer("\u265A", 40, {0, 0, 0, 1}), pawn = sdof::render_text_layer("\u265F", 40, {0, 0, 0, 1});
+  const TextLayer king = render_text_layer("\u265A", 40, {0, 0, 0, 1}), pawn = render_text_layer("\u265F", 40, {0, 0, 0, 1});
   ASSERT_GT(king.layer.width, 0);
   EXPECT_GT(std::abs(alpha_sum(king.layer) - alpha_sum(pawn.layer)), 1.0);
-  EXPECT_TRUE(sdof::render_text_layer("", 20, {0, 0, 0, 1}).layer.pixels.empty());
-  const std::string e = input_error([] { sdof::render_text_layer("x", 12, {0, 0, 0, 1}, "/nonexistent/font.ttf"); });
+  EXPECT_TRUE(render_text_layer("", 20, {0, 0, 0, 1}).layer.pixels.empty());
+  const std::string e = input_error([] { render_text_layer("x", 12, {0, 0, 0, 1}, "/nonexistent/font.ttf"); });
   EXPECT_NE(e.find("/nonexistent/font.ttf"), std::string::npos) << e;
 }
 

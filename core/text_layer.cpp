@@ -7,7 +7,7 @@
 // for every character beyond U+07FF (measured: U+2192, U+2500 and the chess symbols U+2654..
 // U+265F all give the same box, while 'A' and U+00E9 render), so the chess tutor's glyphs would
 // be lost. FreeType is what OIIO uses underneath, called directly.
-#include "reference/sdof/text_layer.h"
+#include "core/text_layer.h"
 
 #include "core/error.h"
 
@@ -20,7 +20,7 @@
 #include <mutex>
 #include <vector>
 
-namespace fcv::sdof {
+namespace fcv {
 
 namespace text_layer_detail {
 
@@ -163,4 +163,4 @@ TextLayer render_text_layer(const std::string& text, int font_size, const std::a
   return out;
 }
 
-}  // namespace fcv::sdof
+}  // namespace fcv

@@ -1,5 +1,5 @@
-// Text as an SDOF object's layer (thesis §6.5.2: the file browser's names, the chess tutor's
-// glyphs, axis labels): a string rendered with FreeType in a TrueType font (text_layer.cpp says
+// Text drawn into fcv images (SDOF layers, thesis §6.5.2: the file browser's names, the chess tutor's
+// glyphs; process instruments, ch. 7; axis labels): a string rendered with FreeType in a TrueType font (text_layer.cpp says
 // why not OpenImageIO's render_text), returned as a premultiplied RGBA layer cropped to the
 // text's bounding box (the union of its glyphs' bitmaps) and where that box sits relative to
 // the pen origin.
@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <string>
 
-namespace fcv::sdof {
+namespace fcv {
 
 // DejaVu Sans from Debian's fonts-dejavu-core: it has the Latin names and the chess glyphs
 // U+2654..U+265F.
@@ -30,4 +30,4 @@ TextLayer render_text_layer(const std::string& text, int font_size, const std::a
 // The bounding box size of `text` at `font_size` (width, height) without rendering it.
 std::array<int, 2> text_extent(const std::string& text, int font_size, const std::filesystem::path& font = kDefaultFont);
 
-}  // namespace fcv::sdof
+}  // namespace fcv
