@@ -190,12 +190,58 @@ struct BrushParser {
     return int(out.nodes.size() - 1);
   }
 
+  // A lasso brush (brush.h's grammar): its two columns, its polygon and the normalized view.
+  void build_lasso(const JsonFields& f, BrushNode& n) {
+    n.kind = BrushKind::Lasso;
+    const double smooth = f.number("smooth", 0.0);
+    if (smooth < 0) f.fail("smooth", "expected a widening percentage >= 0, got " + format_number(smooth));
+    if (!f.has("axes") || !f.json().at("axes").is_array() || f.json().at("axes").size() != 2 || !f.json().at("axes")[0].is_string() ||
+        !f.json().at("axes")[1].is_string())
+      f.fail("axes", "expected two column names [X, Y]");
+    const std::string x = f.json().at("axes")[0].get<std::string>(), y = f.json().at("axes")[1].get<std::string>();
+    n.column = numeric_column(table, x, f, "axes");
+    n.column_y = numeric_column(table, y, f, "axes");
+    if (!f.has("polygon") || !f.json().at("polygon").is_array()) f.fail("polygon", "expected an array of [x, y] vertices");
+    const auto& poly = f.json().at("polygon");
+    if (poly.size() < 3) f.fail("polygon", "expected at least 3 vertices [x, y], got " + std::to_string(poly.size()));
+    LassoPolygon& l = n.lasso;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const std::string key = "polygon[" + std::to_string(i) + "]";
+      const auto& p = poly[i];
+      if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) f.fail(key, "expected a vertex [x, y] of two numbers");
+      const double px = p[0].get<double>(), py = p[1].get<double>();
+      if (!std::isfinite(px) || !std::isfinite(py)) f.fail(key, "expected finite coordinates, got [" + format_number(px) + ", " + format_number(py) + "]");
+      l.vertices.push_back({px, py});
+    }
+    double x_max = l.vertices[0][0], y_max = l.vertices[0][1];
+    l.x_min = x_max;
+    l.y_min = y_max;
+    for (const auto& p : l.vertices) {
+      l.x_min = std::min(l.x_min, p[0]);
+      x_max = std::max(x_max, p[0]);
+      l.y_min = std::min(l.y_min, p[1]);
+      y_max = std::max(y_max, p[1]);
+    }
+    l.x_extent = x_max - l.x_min;
+    l.y_extent = y_max - l.y_min;
+    if (!(l.x_extent > 0) || !(l.y_extent > 0))
+      f.fail("polygon", "the polygon's bounding box has no " + std::string(l.x_extent > 0 ? "height" : "width") + " (it encloses no area)");
+    for (const auto& p : l.vertices) {
+      l.u.push_back((p[0] - l.x_min) / l.x_extent);
+      l.v.push_back((p[1] - l.y_min) / l.y_extent);
+    }
+    l.falloff = smooth / 100.0 * std::sqrt(2.0);
+    n.name = "lasso(" + x + ", " + y + ") of " + std::to_string(poly.size()) + " vertices" + (smooth > 0 ? " ~" + format_number(smooth) + "%" : "");
+  }
+
   int build(const JsonFields& f) {
     if (!f.json().is_object()) throw InputError(file + ": " + f.path() + ": expected a brush object");
-    f.warn_unknown({"name", "type", "axis", "range", "axes", "angles", "smooth", "of", "norm"});
-    const std::string type = f.choice("type", {"range", "angular", "and", "or", "not"});
+    f.warn_unknown({"name", "type", "axis", "range", "axes", "angles", "smooth", "of", "norm", "polygon"});
+    const std::string type = f.choice("type", {"range", "angular", "and", "or", "not", "lasso"});
     BrushNode n;
-    if (type == "range" || type == "angular") {
+    if (type == "lasso") {
+      build_lasso(f, n);
+    } else if (type == "range" || type == "angular") {
       const double smooth = f.number("smooth", 0.0);
       if (smooth < 0) f.fail("smooth", "expected a widening percentage >= 0, got " + format_number(smooth));
       const std::string suffix = smooth > 0 ? " ~" + format_number(smooth) + "%" : "";
@@ -305,10 +351,36 @@ BrushSet load_brushes(const std::filesystem::path& path, const Table& table, con
 
 // ---- evaluation
 
+double lasso_brush_doi(double x, double y, const LassoPolygon& l) {
+  if (std::isnan(x) || std::isnan(y)) return 0.0;
+  const double u = (x - l.x_min) / l.x_extent, v = (y - l.y_min) / l.y_extent;
+  // Beyond the unit box widened by the falloff the distance to the polygon is >= f: DOI 0.
+  if (!(u >= -l.falloff && u <= 1.0 + l.falloff && v >= -l.falloff && v <= 1.0 + l.falloff)) return 0.0;
+  const std::size_t count = l.u.size();
+  bool inside = false;  // even-odd rule: crossings of the ray from (u, v) towards +u
+  for (std::size_t i = 0, j = count - 1; i < count; j = i++) {
+    const double ui = l.u[i], vi = l.v[i], uj = l.u[j], vj = l.v[j];
+    if ((vi > v) != (vj > v) && u < ui + (uj - ui) * (v - vi) / (vj - vi)) inside = !inside;
+  }
+  if (inside) return 1.0;
+  double d2 = std::numeric_limits<double>::infinity();  // squared distance to the nearest edge
+  for (std::size_t i = 0, j = count - 1; i < count; j = i++) {
+    const double eu = l.u[i] - l.u[j], ev = l.v[i] - l.v[j], pu = u - l.u[j], pv = v - l.v[j];
+    const double length2 = eu * eu + ev * ev;
+    const double t = length2 > 0 ? std::clamp((pu * eu + pv * ev) / length2, 0.0, 1.0) : 0.0;
+    const double du = pu - t * eu, dv = pv - t * ev;
+    d2 = std::min(d2, du * du + dv * dv);
+  }
+  if (d2 == 0) return 1.0;  // on the boundary: inside, as the range brush's closed interval
+  const double d = std::sqrt(d2);
+  return l.falloff > 0 && d < l.falloff ? 1.0 - d / l.falloff : 0.0;
+}
+
 namespace {
 
 // The DOI of a leaf brush for one row (TECHNIQUES.md §4: smooth range and angular brushes).
 inline double leaf_doi(const BrushNode& n, const Table& table, const AxisView& view, std::size_t row) {
+  if (n.kind == BrushKind::Lasso) return lasso_brush_doi(table.columns[n.column].values[row], table.columns[n.column_y].values[row], n.lasso);
   double x;
   if (n.kind == BrushKind::Range) {
     x = table.columns[n.column].values[row];
@@ -332,6 +404,7 @@ double brush_doi_of_row(const BrushSet& b, int node, const Table& table, const A
   switch (n.kind) {
     case BrushKind::Range:
     case BrushKind::Angular:
+    case BrushKind::Lasso:
       return leaf_doi(n, table, view, row);
     case BrushKind::Not:
       return fuzzy_not(brush_doi_of_row(b, n.children[0], table, view, row));
@@ -368,6 +441,12 @@ void angular_block(const double* __restrict xl, const double* __restrict xr, std
 }
 
 void leaf_block(const BrushNode& n, const Table& table, const AxisView& view, std::size_t r0, std::size_t count, double* v) {
+  if (n.kind == BrushKind::Lasso) {  // per row (a loop over the polygon's edges): the reference's one function
+    const double* x = table.columns[n.column].values.data() + r0;
+    const double* y = table.columns[n.column_y].values.data() + r0;
+    for (std::size_t k = 0; k < count; ++k) v[k] = lasso_brush_doi(x[k], y[k], n.lasso);
+    return;
+  }
   if (n.kind == BrushKind::Range) return range_block(table.columns[n.column].values.data() + r0, count, v, n.lo, n.hi, n.falloff);
   const AxisMapping& l = view.axes[std::size_t(n.gap)];
   const AxisMapping& r = view.axes[std::size_t(n.gap) + 1];
@@ -411,7 +490,7 @@ std::vector<double> brush_doi(const BrushSet& b, const Table& table, const AxisV
           const int ci = n.children[c];
           return buf.data() + std::size_t(slot[std::size_t(ci)]) * kBlock;
         };
-        if (n.kind == BrushKind::Range || n.kind == BrushKind::Angular) {
+        if (n.kind == BrushKind::Range || n.kind == BrushKind::Angular || n.kind == BrushKind::Lasso) {
           leaf_block(n, table, view, r0, count, v);
         } else if (n.kind == BrushKind::Not) {
           const double* c = child(0);

@@ -10,13 +10,26 @@
 //             theta = atan(y_right - y_left) in degrees, measured left to right in the normalized
 //             view (gap width 1, axis height 1, after mapping, flip, scale and pan): 1 inside
 //             [t0, t1], widened by P % of (t1 - t0) on each side. -90 < t0 <= t1 < 90.
+//   lasso     {"type": "lasso", "axes": [X, Y], "polygon": [[x, y], ...], "smooth": P}
+//             the brushing of a scatterplot of columns X and Y (thesis §4.2, SimVis' linked
+//             views): a polygon of >= 3 vertices in the columns' values. The test runs in the
+//             lasso's normalized view u = (x - x_min) / (x_max - x_min), v = (y - y_min) / (y_max - y_min),
+//             with [x_min, x_max] x [y_min, y_max] the polygon's own bounding box (so the
+//             falloff does not depend on the units of X and Y; a polygon whose box has no width or
+//             no height is refused): 1 inside the polygon (even-odd rule) or on its boundary;
+//             outside, at distance d (in u, v) from the nearest edge, 1 - d / f for d < f and 0
+//             beyond, with f = P % of the normalized box's diagonal, P / 100 * sqrt(2).
+//             A rectangle is not a kind of its own: it is {"type": "and", "of": [range on X,
+//             range on Y]}, whose smooth edges fall off per axis (min of the two ramps) rather
+//             than by the Euclidean distance of a lasso.
 //   and, or   {"type": "and", "of": [BRUSH, ...], "norm": "minmax" | "lukasiewicz"}
 //   not       {"type": "not", "of": [BRUSH]}
 // BRUSH in "of" is the name of another brush of the list (forward references allowed) or an
 // inline brush object. Every brush has an optional "name"; without one its name is derived
-// from its parts: "Weight in [2000, 3000]", "angle(MPG, Weight) in [-10, 30]", "~20%" appended
+// from its parts: "Weight in [2000, 3000]", "angle(MPG, Weight) in [-10, 30]",
+// "lasso(Weight, MPG) of 5 vertices", "~20%" appended
 // when smooth, "(a AND b)" (min/max), "(a AND_L b)" (Lukasiewicz), "NOT a".
-// A NaN cell gives DOI 0 for a range or angular brush that reads it.
+// A NaN cell gives DOI 0 for a range, angular or lasso brush that reads it.
 //
 // A brush file is {"brushes": [...], "doi": NAME}; "doi" names the brush whose DOI is the result
 // (default: the last of the list).
@@ -25,6 +38,7 @@
 #include "core/json_fields.h"
 #include "core/table.h"
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -81,7 +95,22 @@ AxisView parse_axis_view(const JsonFields& scene, const Table& table);
 // Every numeric column in table order, per-axis min-max.
 AxisView default_axis_view(const Table& table);
 
-enum class BrushKind { Range, Angular, And, Or, Not };
+enum class BrushKind { Range, Angular, And, Or, Not, Lasso };
+
+// A lasso brush's polygon: the vertices in the columns' values (for drawing it) and in the
+// lasso's normalized view (brush.h's grammar: the polygon's bounding box mapped to [0, 1]^2).
+struct LassoPolygon {
+  std::vector<std::array<double, 2>> vertices;  // (x, y) in the values of the two columns
+  double x_min = 0, x_extent = 1, y_min = 0, y_extent = 1;  // the bounding box, extents > 0
+  std::vector<double> u, v;                     // the vertices normalized: (x - x_min) / x_extent, ...
+  double falloff = 0;                           // f in normalized units (P / 100 * sqrt(2))
+};
+
+// The DOI of the point (x, y) (values of the lasso's two columns) for a lasso brush: the
+// grammar's rule above; 0 if x or y is NaN. One function, compiled once (out of line, in
+// brush.cpp), that both the row-wise reference and the block evaluator call, so that both give
+// the same bits whatever the compiler does to the calling loops.
+double lasso_brush_doi(double x, double y, const LassoPolygon& lasso);
 
 struct BrushNode {
   BrushKind kind = BrushKind::Range;
@@ -93,6 +122,9 @@ struct BrushNode {
   double falloff = 0;        // widening on each side, in the units of lo/hi
   FuzzyNorm norm = FuzzyNorm::MinMax;
   std::vector<int> children;  // indices into BrushSet::nodes, each before this node
+  // lasso: the columns X (`column`) and Y (`column_y`) and the polygon
+  std::size_t column_y = 0;
+  LassoPolygon lasso;
 };
 
 struct BrushSet {

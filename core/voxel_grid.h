@@ -26,8 +26,9 @@ struct VoxelGrid {
   std::array<double, 3> spacing{1, 1, 1};  // voxel (i, j, k) has its centre at origin + (i, j, k) * spacing
   std::vector<std::int32_t> cell;          // per voxel, x fastest: the containing cell's ID, or kOutsideCell
   // Per voxel, only in a reference's grid (may be empty): 1 where the centre lies on a face,
-  // edge or vertex shared by two or more cells (within the point-location tolerance), so that
-  // which of them contains it is a convention; the grid error counts those voxels apart.
+  // edge or vertex shared by two or more cells, or on the mesh's outer boundary (within the
+  // point-location tolerance), so that which cell contains it, or whether any does, is a
+  // convention; the grid error counts those voxels apart.
   std::vector<std::uint8_t> tie;
   std::vector<GridArray> arrays;           // attributes by lookup, the DOI
 

@@ -19,6 +19,11 @@ def fmt_ratio(x):
     return "%.2f×" % x if x is not None else DASH
 
 
+def fmt_met(ok):
+    """A target's "Met" cell: yes, **no** (bold), or a dash when it was not measured (None)."""
+    return DASH if ok is None else ("yes" if ok else "**no**")
+
+
 def fmt_count(n):
     return "{:,}".format(int(round(n))) if n is not None else DASH
 

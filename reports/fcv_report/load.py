@@ -130,6 +130,19 @@ def thread_split(r):
     return (m.group(1), m.group(2)) if m else (r["case"], None)
 
 
+ANY_THREADS = object()
+
+
+def find_record(records, case, variant, threads=ANY_THREADS):
+    """The first record of `case` (without its thread suffix) x `variant` that did not fail, run at
+    `threads` ("1t", "all", None for a case run once; any by default), or None."""
+    for r in records:
+        base, suffix = thread_split(r)
+        if base == case and r["variant"] == variant and not r.get("failed") and (threads is ANY_THREADS or suffix == threads):
+            return r
+    return None
+
+
 def thread_order(suffix):
     """1t, 2t, … then all."""
     return (1, 0) if suffix == "all" else (0, int(suffix[:-1]))

@@ -4,6 +4,7 @@ import os
 import tempfile
 import unittest
 
+from fcv_report.load import find_record
 from fcv_report.sections import generic, sdof
 
 
@@ -34,7 +35,7 @@ class Targets(unittest.TestCase):
     def test_failed_records_are_not_used(self):
         r = rec("frame-20-objects", "running-sums", 5.0)
         r["failed"] = True
-        self.assertIsNone(sdof.find([r], "frame-20-objects", "running-sums", None))
+        self.assertIsNone(find_record([r], "frame-20-objects", "running-sums", None))
 
 
 class SharpFirst(unittest.TestCase):

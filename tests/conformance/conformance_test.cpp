@@ -164,6 +164,14 @@ TEST(ConformanceRegistry, EveryBudgetRejectsABlankOutput) {
       blank.rows.assign(ref.rows.size(), 0.0);
       for (const auto& l : ref.polylines) blank.polylines.push_back(Polyline{{l.points.front()}, {}});
       for (const auto& b : ref.boxes) blank.boxes.push_back(Box{b.id, 0, 0, 0, 0});
+      if (!ref.grid.cell.empty()) {  // a grid of the reference's geometry with every voxel outside
+        blank.grid.dims = ref.grid.dims;
+        blank.grid.origin = ref.grid.origin;
+        blank.grid.spacing = ref.grid.spacing;
+        blank.grid.cell.assign(ref.grid.cell.size(), kOutsideCell);
+        for (const auto& a : ref.grid.arrays)
+          blank.grid.arrays.push_back(GridArray{a.name, a.components, std::vector<float>(a.values.size(), 0.0f)});
+      }
       nlohmann::json record;
       compare_outputs(ref, blank, mode.outputs).write_to(record);
       EXPECT_FALSE(budget_violations(record["error"], c.budget).empty())

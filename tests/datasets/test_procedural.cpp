@@ -49,8 +49,12 @@ TEST(ProceduralEntries, EveryGeneratorIsListedWithDefaults) {
 
 TEST(ProceduralEntries, KindMatchesGeneratedData) {
   for (const auto& e : procedural_entries()) {
-    // small instances: volumes by their side, the table by its rows
-    const ProceduralParams small = e.kind == std::string("table") ? ProceduralParams{{"rows", "8"}} : ProceduralParams{{"size", "8"}};
+    // small instances: volumes by their side, the table by its rows, the flow mesh by its cells, the plant as it is
+    const std::string kind = e.kind;
+    const ProceduralParams small = kind == "table" ? ProceduralParams{{"rows", "8"}}
+                                   : e.name == "flow" ? ProceduralParams{{"cells", "100"}}
+                                   : kind == "mesh"   ? ProceduralParams{}
+                                                      : ProceduralParams{{"size", "8"}};
     const Dataset d = make_procedural(e.name, small, "test");
     EXPECT_EQ(std::string(d.kind()), e.kind) << e.name;
     EXPECT_EQ(d.format, "procedural");

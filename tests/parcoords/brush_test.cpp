@@ -264,5 +264,97 @@ TEST(ProceduralTable, ChainAndParameters) {
   EXPECT_THROW(make_procedural("table:mix=2", {}, "test"), InputError);
 }
 
+// ---- the lasso brush (brush.h's grammar: even-odd inside, Euclidean falloff in the polygon's
+// normalized bounding box, f = P % of sqrt(2))
+
+// x, y: an interior point, a vertex, a point on an edge, two points off the hypotenuse, a far
+// point, NaN in either column.
+Table lasso_table() {
+  Table t;
+  t.name = "lasso";
+  t.columns.push_back({"x", true, {2, 0, 5, 10, 7, 20, kNaN, 3}, {}});
+  t.columns.push_back({"y", true, {2, 10, 0, 5, 7.5, 20, 1, kNaN}, {}});
+  return t;
+}
+
+json lasso(const json& polygon, double smooth) {
+  return one({{"type", "lasso"}, {"axes", {"x", "y"}}, {"polygon", polygon}, {"smooth", smooth}});
+}
+
+TEST(Brush, LassoInsideOnTheBoundaryAndOnTheRamp) {
+  const Table t = lasso_table();
+  const AxisView v = default_axis_view(t);
+  const json triangle = {{0, 0}, {10, 0}, {0, 10}};  // u + v <= 1 in the normalized box [0, 10]^2
+  expect_rows(doi(lasso(triangle, 0), t, v), {1, 1, 1, 0, 0, 0, 0, 0});
+  // smooth 50: f = 0.5 sqrt(2); (10, 5) lies 0.5 / sqrt(2) from the hypotenuse (DOI 1/2), (7, 7.5)
+  // 0.45 / sqrt(2) (DOI 0.55); (20, 20) far beyond f
+  expect_rows(doi(lasso(triangle, 50), t, v), {1, 1, 1, 0.5, 0.55, 0, 0, 0});
+  // the normalization is per axis by the polygon's box: the triangle stretched 10x along y
+  // (box [0, 10] x [0, 100]) with the points stretched alike gives the same DOIs
+  Table tall = t;
+  for (double& y : tall.columns[1].values) y *= 10;
+  expect_rows(doi(lasso({{0, 0}, {10, 0}, {0, 100}}, 50), tall, default_axis_view(tall)), {1, 1, 1, 0.5, 0.55, 0, 0, 0});
+  // the name derives from its parts
+  const BrushSet b = parse_brushes(lasso(triangle, 50), "l.json", t, v);
+  EXPECT_EQ(b.node(b.result).name, "lasso(x, y) of 3 vertices ~50%");
+}
+
+TEST(Brush, LassoEvenOddRuleOnConcaveAndSelfIntersectingPolygons) {
+  Table t;
+  // an L: (2, 8) in its upright bar, (7, 7) in the notch, 3 (0.3 normalized) from the two notch edges
+  t.columns.push_back({"x", true, {2, 7, 8}, {}});
+  t.columns.push_back({"y", true, {8, 7, 2}, {}});
+  const AxisView v = default_axis_view(t);
+  const json l_shape = {{0, 0}, {10, 0}, {10, 4}, {4, 4}, {4, 10}, {0, 10}};
+  expect_rows(doi(lasso(l_shape, 0), t, v), {1, 0, 1});
+  expect_rows(doi(lasso(l_shape, 50), t, v), {1, 1 - 0.3 / (0.5 * std::sqrt(2.0)), 1});
+  // a pentagram: its tips are inside, its central pentagon is crossed twice (even-odd: outside)
+  json star = json::array();
+  const double kPi = 3.14159265358979323846;
+  for (int k = 0; k < 5; ++k) star.push_back({std::cos(kPi / 2 + k * 4 * kPi / 5), std::sin(kPi / 2 + k * 4 * kPi / 5)});
+  Table s;
+  s.columns.push_back({"x", true, {0, 0}, {}});
+  s.columns.push_back({"y", true, {0, 0.8}, {}});  // the centre, a point in the top tip
+  expect_rows(doi(lasso(star, 0), s, default_axis_view(s)), {0, 1});
+}
+
+TEST(Brush, LassoBlockedEvaluatorEqualsRowWiseBitForBit) {
+  const Dataset ds = make_procedural("table", {{"rows", "30000"}, {"dims", "3"}, {"nan", "0.02"}, {"seed", "5"}}, "test");
+  const Table& t = *ds.table();
+  const AxisView v = default_axis_view(t);
+  const json doc = {{"brushes", json::array({{{"name", "l"}, {"type", "lasso"}, {"axes", {"x0", "x2"}},
+                                              {"polygon", {{0.2, 0.1}, {0.9, 0.3}, {0.5, 0.5}, {0.8, 0.9}, {0.1, 0.7}}}, {"smooth", 15}},
+                                             {{"name", "r"}, {"type", "range"}, {"axis", "x1"}, {"range", {0.2, 0.7}}, {"smooth", 30}},
+                                             {{"type", "and"}, {"norm", "lukasiewicz"}, {"of", {"l", "r"}}}})}};
+  const BrushSet b = parse_brushes(doc, "b.json", t, v);
+  const auto one_thread = brush_doi(b, t, v, 1), two_threads = brush_doi(b, t, v, 2);
+  const auto lasso_only = brush_doi(b, t, v, 2, b.find("l"));
+  std::size_t fractional = 0, inside = 0;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    ASSERT_EQ(one_thread[r], brush_doi_of_row(b, b.result, t, v, r)) << "row " << r;
+    ASSERT_EQ(two_threads[r], one_thread[r]) << "row " << r;
+    ASSERT_EQ(lasso_only[r], brush_doi_of_row(b, b.find("l"), t, v, r)) << "row " << r;
+    fractional += lasso_only[r] > 0 && lasso_only[r] < 1;
+    inside += lasso_only[r] == 1;
+  }
+  EXPECT_GT(fractional, t.rows() / 50);  // the ramp is exercised
+  EXPECT_GT(inside, t.rows() / 20);
+}
+
+TEST(Brush, LassoBadInputNamesFileAndField) {
+  const json two = {{0, 0}, {1, 1}};
+  expect_bad(one({{"type", "lasso"}, {"axes", {"a", "b"}}, {"polygon", two}}), "brushes[0].polygon", "at least 3 vertices");
+  expect_bad(one({{"type", "lasso"}, {"axes", {"a", "weight"}}, {"polygon", {{0, 0}, {1, 0}, {0, 1}}}}), "brushes[0].axes", "unknown column 'weight'");
+  expect_bad(one({{"type", "lasso"}, {"axes", {"a", "name"}}, {"polygon", {{0, 0}, {1, 0}, {0, 1}}}}), "brushes[0].axes", "text column");
+  expect_bad(one({{"type", "lasso"}, {"axes", {"a"}}, {"polygon", {{0, 0}, {1, 0}, {0, 1}}}}), "brushes[0].axes", "two column names");
+  expect_bad(one({{"type", "lasso"}, {"axes", {"a", "b"}}, {"polygon", {{0, 0}, {1, kNaN}, {0, 1}}}}), "brushes[0].polygon[1]", "finite");
+  expect_bad(one({{"type", "lasso"}, {"axes", {"a", "b"}}, {"polygon", {{0, 0}, {1, 0}, {"x", 1}}}}), "brushes[0].polygon[2]", "two numbers");
+  expect_bad(one({{"type", "lasso"}, {"axes", {"a", "b"}}, {"polygon", {{0, 0}, {1, 0}, {2, 0}}}}), "brushes[0].polygon", "no height");
+  expect_bad(one({{"type", "lasso"}, {"axes", {"a", "b"}}, {"polygon", {{0, 0}, {1, 0}, {0, 1}}}, {"smooth", -1}}), "brushes[0].smooth", ">= 0");
+  // negative control: the same lasso with three good vertices is accepted
+  const Table t = small_table();
+  EXPECT_NO_THROW(parse_brushes(one({{"type", "lasso"}, {"axes", {"a", "b"}}, {"polygon", {{0, 0}, {1, 0}, {0, 1}}}}), "good.json", t, default_axis_view(t)));
+}
+
 }  // namespace
 }  // namespace fcv::test

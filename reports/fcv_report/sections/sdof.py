@@ -5,7 +5,7 @@ quarter method's and the 8-bit accumulation's error against b with the first poi
 marked, growth with fitted exponents), and each scene's sharp, reference and fast pictures side
 by side (the sharp one from the case "<case>-sharp", the same frame with every blur 0)."""
 from ..fmt import DASH, fmt_ms, fmt_ratio
-from ..load import median_ms, partition, thread_split
+from ..load import find_record, median_ms, partition, thread_split
 from . import generic
 
 # The fast path the issue's figures are stated for (accelerated/sdof/running_sums_variant.cpp).
@@ -13,14 +13,6 @@ FAST = "running-sums"
 SHARP_SUFFIX = "-sharp"
 
 
-def find(records, case, variant, threads):
-    """The record of `case` ("blur-1024-b4") run at `threads` ("1t", "all", or None for a case
-    run once) by `variant`, or None."""
-    for r in records:
-        base, suffix = thread_split(r)
-        if base == case and suffix == threads and r["variant"] == variant and not r.get("failed"):
-            return r
-    return None
 
 
 def ratio(a, b):
@@ -32,29 +24,29 @@ def target_rows(records):
     rows = []
     for threads in ("1t", "all"):
         label = "1 thread" if threads == "1t" else "all threads"
-        b4 = find(records, "blur-1024-b4", FAST, threads)
-        b64 = find(records, "blur-1024-b64", FAST, threads)
+        b4 = find_record(records, "blur-1024-b4", FAST, threads)
+        b64 = find_record(records, "blur-1024-b64", FAST, threads)
         r = ratio(b64, b4)
         rows.append(["%s: time(b = 64) / time(b = 4), 1024² RGBA" % FAST, label, "≤ 1.2",
                      "%s / %s ms = %s" % (fmt_ms(median_ms(b64)) if b64 else DASH, fmt_ms(median_ms(b4)) if b4 else DASH,
                                           "%.2f" % r if r else DASH),
                      DASH if r is None else ("yes" if r <= 1.2 else "**no**")])
         for b in ("5", "63"):
-            ours = find(records, "peers-1024-b" + b, FAST, threads)
-            cv = find(records, "peers-1024-b" + b, "opencv-box", threads)
+            ours = find_record(records, "peers-1024-b" + b, FAST, threads)
+            cv = find_record(records, "peers-1024-b" + b, "opencv-box", threads)
             r = ratio(ours, cv)
             rows.append(["one blur (b = %s) against OpenCV boxFilter" % b, label, "≤ 1.2× its time",
                          "%s / %s ms = %s" % (fmt_ms(median_ms(ours)) if ours else DASH, fmt_ms(median_ms(cv)) if cv else DASH,
                                               "%.2f" % r if r else DASH),
                          DASH if r is None else ("yes" if r <= 1.2 else "**no**")])
-        ours = find(records, "peers-512-b31", FAST, threads)
-        oiio = find(records, "peers-512-b31", "oiio-box-2d", threads)
+        ours = find_record(records, "peers-512-b31", FAST, threads)
+        oiio = find_record(records, "peers-512-b31", "oiio-box-2d", threads)
         r = ratio(oiio, ours)
         rows.append(["one blur (b = 31, 512²) against OIIO's 2D convolve", label, "≥ 50× faster",
                      "%s / %s ms = %s" % (fmt_ms(median_ms(oiio)) if oiio else DASH, fmt_ms(median_ms(ours)) if ours else DASH,
                                           fmt_ratio(r) if r else DASH),
                      DASH if r is None else ("yes" if r >= 50 else "**no**")])
-    frame = find(records, "frame-20-objects", FAST, None)
+    frame = find_record(records, "frame-20-objects", FAST, None)
     t = frame and median_ms(frame)
     rows.append(["a whole frame: 20 objects, 8 distinct b, 1024²", "the run's", "≤ 20 ms",
                  "%s ms" % fmt_ms(t) if t else DASH, DASH if t is None else ("yes" if t <= 20 else "**no**")])
