@@ -286,6 +286,12 @@ def brush_seeds():
     put("brush", "bad_text_axis", dumps({"brushes": [{"type": "range", "axis": "Name", "range": [0, 1]}]}))
     put("brush", "bad_not_adjacent", dumps({"brushes": [{"type": "angular", "axes": ["a", "c"], "angles": [0, 10]}]}))
     put("brush", "bad_angles", dumps({"brushes": [{"type": "angular", "axes": ["a", "b"], "angles": [90, -90]}]}))
+    put("brush", "lasso_or_range", dumps({"brushes": [
+        {"name": "l", "type": "lasso", "axes": ["x0", "x1"], "polygon": [[0, 0], [1, 0.2], [0.5, 1], [0.2, 0.6]], "smooth": 20},
+        {"name": "r", "type": "range", "axis": "a", "range": [2, 5], "smooth": 10},
+        {"type": "or", "norm": "minmax", "of": ["l", "r"]}]}))
+    put("brush", "bad_lasso_two_vertices", dumps({"brushes": [{"type": "lasso", "axes": ["a", "b"], "polygon": [[0, 0], [1, 1]]}]}))
+    put("brush", "bad_lasso_flat", dumps({"brushes": [{"type": "lasso", "axes": ["a", "b"], "polygon": [[0, 1], [1, 1], [2, 1]]}]}))
 
 
 def suite_seeds():
