@@ -104,6 +104,10 @@ std::vector<Box> bodies_to_boxes(const LayoutProblem& problem, const std::vector
   return boxes;
 }
 
+// Below this many boxes an iteration's O(n^2) pair tests take less time than starting the threads
+// for it (measured: a 12-box scene ran 100x slower on 2 threads), so the loop stays on one.
+constexpr std::size_t kReferenceParallelMinBoxes = 512;
+
 LayoutResult layout_reference(const LayoutProblem& problem, const std::vector<Box>* warm_start, int threads) {
   const LayoutParams& params = problem.params;
   std::vector<LayoutBody> bodies = initial_bodies(problem, warm_start);
@@ -115,10 +119,11 @@ LayoutResult layout_reference(const LayoutProblem& problem, const std::vector<Bo
   std::vector<LayoutBody> best = bodies;
   double best_overlap = std::numeric_limits<double>::infinity();
   const std::size_t n = bodies.size();
+  const int loop_threads = n >= kReferenceParallelMinBoxes ? threads : 1;
 
   for (int it = 0; it < params.max_iterations; ++it) {
     const double gain = annealed_spring_gain(params, params.anneal_half_life, it);
-    parallel_for(0, n, threads, [&](std::size_t i) {
+    parallel_for(0, n, loop_threads, [&](std::size_t i) {
       LayoutPushes pushes;
       for (std::size_t j = 0; j < n; ++j) {
         if (j != i) pushes.add(repulsion_push(bodies[i], bodies[j], params.min_gap, i < j));

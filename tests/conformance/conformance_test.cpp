@@ -170,7 +170,7 @@ TEST(ConformanceRegistry, EveryBudgetRejectsABlankOutput) {
         blank.grid.spacing = ref.grid.spacing;
         blank.grid.cell.assign(ref.grid.cell.size(), kOutsideCell);
         for (const auto& a : ref.grid.arrays)
-          blank.grid.arrays.push_back(GridArray{a.name, a.components, std::vector<float>(a.values.size(), 0.0f)});
+          blank.grid.arrays.push_back(GridArray{a.name, a.components, FloatArray(a.values.size(), 0.0f)});
       }
       nlohmann::json record;
       compare_outputs(ref, blank, mode.outputs).write_to(record);

@@ -12,7 +12,7 @@ TEST(Previews, AGridShowsItsMiddleSliceAsPanelsOfCellsThenArraysThenTheDoi) {
   g.dims = {3, 2, 3};
   g.cell.assign(g.voxels(), 7);
   g.cell[g.index(0, 0, 1)] = kOutsideCell;                                   // outside, in the middle slice
-  g.arrays = {GridArray{"doi", 1, std::vector<float>(g.voxels(), 0.0f)}, GridArray{"p", 1, std::vector<float>(g.voxels(), 0.0f)}};
+  g.arrays = {GridArray{"doi", 1, FloatArray(g.voxels(), 0.0f)}, GridArray{"p", 1, FloatArray(g.voxels(), 0.0f)}};
   g.arrays[0].values[g.index(2, 1, 1)] = 1.0f;                               // the DOI's maximum, top right of its panel
   const Image im = preview_picture(out);
   ASSERT_EQ(im.width, 3 * 3 + 2 * 4);
