@@ -72,7 +72,7 @@ struct PlantBuilder {
   void cube(const Eigen::Vector3d& c, double size) {
     const int p = next_part++;
     const double h = 0.5 * size;
-    auto corner = [&](int i) { return c + Eigen::Vector3d(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h); };
+    auto corner = [&](int i) -> Eigen::Vector3d { return c + Eigen::Vector3d(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h); };
     for (int i = 0; i < 8; ++i)
       for (int bit : {1, 2, 4})
         if (!(i & bit)) segment(corner(i), corner(i | bit), p, kPump);
