@@ -3,13 +3,12 @@
 // "grid" output kind (bench/runner/output_kinds.h) compares two of them; `fcv render --out
 // x.vti` writes one for ParaView.
 #pragma once
+#include "core/uninitialized_allocator.h"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <memory>
-#include <new>
 #include <string>
-#include <utility>
 #include <vector>
 
 namespace fcv {
@@ -17,28 +16,8 @@ namespace fcv {
 // The cell ID of a voxel whose centre lies in no cell (outside the mesh, or in a hole).
 constexpr std::int32_t kOutsideCell = -1;
 
-// An allocator whose resize leaves new elements uninitialized: a grid's arrays (hundreds of MB at
-// 512 voxels along a side) are then first written, and their pages first touched, by the threads
-// that fill them, instead of being zeroed by one thread beforehand (measured: the zero fill was
-// most of the lookup's time).
-template <class T>
-struct UninitializedAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = UninitializedAllocator<U>;
-  };
-  UninitializedAllocator() = default;
-  template <class U>
-  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;  // default-initialized: no value written
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
+// A grid's arrays (hundreds of MB at 512 voxels along a side) skip the zero fill: the lookup's
+// threads write, and first touch, every element (measured: the span table's 512 frame went from 1.65 to 1.38 s).
 using FloatArray = std::vector<float, UninitializedAllocator<float>>;
 
 struct GridArray {

@@ -150,16 +150,8 @@ LayoutResult layout_spring_hash(const LayoutProblem& problem, const std::vector<
   for (const auto& b : bodies) largest_reach = std::max(largest_reach, 2 * std::max(b.half_w, b.half_h) + params.min_gap);
   const double skin = std::max(options.skin_fraction * largest_reach, kMinSkinPx);
 
-  std::vector<LayoutBody> best = bodies;
-  double best_overlap = std::numeric_limits<double>::infinity();
-  auto keep_if_best = [&] {
-    if (result.feasible) return;
-    const double overlap = total_overlap_area(bodies_to_boxes(problem, bodies));
-    if (overlap < best_overlap) {
-      best_overlap = overlap;
-      best = bodies;
-    }
-  };
+  LeastOverlapState least(problem, result.feasible);
+  auto keep_if_best = [&] { least.offer(bodies); };
 
   double gain = params.spring * (warm_start && params.anneal ? options.warm_gain_fraction : 1.0);
   double level_first_step = -1;
@@ -225,10 +217,7 @@ LayoutResult layout_spring_hash(const LayoutProblem& problem, const std::vector<
     }
   }
   keep_if_best();
-  result.boxes = bodies_to_boxes(problem, result.feasible || best_overlap == std::numeric_limits<double>::infinity()
-                                              ? bodies
-                                              : best);
-  measure_layout(problem, result);
+  least.finish(bodies, result);
   return result;
 }
 

@@ -15,6 +15,7 @@
 #pragma once
 #include "accelerated/rbf/gaussian_batch.h"
 #include "accelerated/rbf/octree.h"
+#include "core/uninitialized_allocator.h"
 #include "reference/rbf/render_frame.h"
 
 #include <cstddef>
@@ -35,27 +36,6 @@ struct OctreeWork {
     padding += o.padding;
     passes += o.passes;
     lane_slots += o.lane_slots;
-  }
-};
-
-// An allocator whose resize() leaves new elements uninitialized (every element is written before use):
-// a frame's batches are ~20 bytes per fragment that need no zero fill.
-template <class T>
-struct UninitializedAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = UninitializedAllocator<U>;
-  };
-  UninitializedAllocator() = default;
-  template <class U>
-  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
   }
 };
 

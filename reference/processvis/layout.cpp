@@ -116,8 +116,7 @@ LayoutResult layout_reference(const LayoutProblem& problem, const std::vector<Bo
 
   LayoutResult result;
   result.feasible = layout_feasible(problem);
-  std::vector<LayoutBody> best = bodies;
-  double best_overlap = std::numeric_limits<double>::infinity();
+  LeastOverlapState least(problem, result.feasible);
   const std::size_t n = bodies.size();
   const int loop_threads = n >= kReferenceParallelMinBoxes ? threads : 1;
 
@@ -135,23 +134,28 @@ LayoutResult layout_reference(const LayoutProblem& problem, const std::vector<Bo
     std::swap(bodies, next);
     result.iterations = it + 1;
     result.final_step = n ? *std::max_element(step_length.begin(), step_length.end()) : 0.0;
-    if (!result.feasible) {
-      const double overlap = total_overlap_area(bodies_to_boxes(problem, bodies));
-      if (overlap < best_overlap) {
-        best_overlap = overlap;
-        best = bodies;
-      }
-    }
+    least.offer(bodies);
     if (result.final_step < params.force_tolerance) {
       result.converged = true;
       break;
     }
   }
-  result.boxes = bodies_to_boxes(problem, result.feasible || best_overlap == std::numeric_limits<double>::infinity()
-                                              ? bodies
-                                              : best);
-  measure_layout(problem, result);
+  least.finish(bodies, result);
   return result;
+}
+
+void LeastOverlapState::offer(const std::vector<LayoutBody>& bodies) {
+  if (feasible_) return;
+  const double overlap = total_overlap_area(bodies_to_boxes(*problem_, bodies));
+  if (overlap < best_overlap_) {
+    best_overlap_ = overlap;
+    best_ = bodies;
+  }
+}
+
+void LeastOverlapState::finish(const std::vector<LayoutBody>& last, LayoutResult& result) const {
+  result.boxes = bodies_to_boxes(*problem_, feasible_ || best_.empty() ? last : best_);
+  measure_layout(*problem_, result);
 }
 
 }  // namespace fcv::processvis

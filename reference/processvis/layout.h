@@ -30,6 +30,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,23 @@ struct LayoutBody {
 std::vector<LayoutBody> initial_bodies(const LayoutProblem& problem, const std::vector<Box>* warm_start);
 // The result's boxes (item order, ids) from the bodies.
 std::vector<Box> bodies_to_boxes(const LayoutProblem& problem, const std::vector<LayoutBody>& bodies);
+
+// What every solver returns for an infeasible problem: the least-overlap state it passed through,
+// not its last one. offer() a state after each step (nothing is kept for a feasible problem);
+// finish() writes the boxes (the last state when feasible or nothing was offered, else the best)
+// and measure_layout's metrics into the result.
+class LeastOverlapState {
+ public:
+  LeastOverlapState(const LayoutProblem& problem, bool feasible) : problem_(&problem), feasible_(feasible) {}
+  void offer(const std::vector<LayoutBody>& bodies);
+  void finish(const std::vector<LayoutBody>& last, LayoutResult& result) const;
+
+ private:
+  const LayoutProblem* problem_;
+  bool feasible_;
+  std::vector<LayoutBody> best_;
+  double best_overlap_ = std::numeric_limits<double>::infinity();
+};
 
 // The annealed spring gain at step `iteration` (0-based) with half-life `half_life`.
 inline double annealed_spring_gain(const LayoutParams& p, double half_life, int iteration) {
