@@ -27,11 +27,20 @@ get_property(fcv_rbf_libs GLOBAL PROPERTY FCV_LIBS_OF_rbf)
 get_property(fcv_parcoords_libs GLOBAL PROPERTY FCV_LIBS_OF_parcoords)
 # Only the reference variants are needed, but each technique's object libraries come as a set
 # (reference + accelerated register into one registry); techniques still being written are left out.
-fcv_fuzz_target(scene LIBS fcv_reference_twolevel fcv_reference_contour fcv_reference_rbf fcv_reference_parcoords)
+fcv_fuzz_target(scene LIBS fcv_reference_twolevel fcv_reference_contour fcv_reference_rbf fcv_reference_parcoords fcv_reference_sdof
+                            fcv_reference_flowfc fcv_reference_processvis)
 fcv_fuzz_target(rbf_model LIBS fcv_reference_rbf)
 fcv_fuzz_target(brush)
 fcv_fuzz_target(suite LIBS fcv_harness)
 fcv_fuzz_target(results LIBS fcv_harness)
+# the new techniques' own formats (sdof: FEN, the file listing, GeoJSON; processvis: the process
+# description and stream); sdof's objects come with the twolevel ones (its volume application)
+set(fcv_fuzz_sdof fcv_reference_sdof fcv_reference_twolevel)
+fcv_fuzz_target(fen LIBS ${fcv_fuzz_sdof})
+fcv_fuzz_target(listing LIBS ${fcv_fuzz_sdof})
+fcv_fuzz_target(geojson LIBS ${fcv_fuzz_sdof})
+fcv_fuzz_target(process_description LIBS fcv_reference_processvis)
+fcv_fuzz_target(process_stream LIBS fcv_reference_processvis)
 
 add_custom_target(fuzz_all)
 set(deps "")

@@ -221,7 +221,7 @@ def scene_seeds():
              "basins": "basins:size=16,iterations=8", "phantom-spheres": "phantom-spheres:size=16"}
     for path in sorted(glob.glob(os.path.join(ROOT, "scenes", "*", "*.json"))):
         tech = os.path.basename(os.path.dirname(path))
-        if tech == "sdof" or path.endswith(".model.json") or "brush" in os.path.basename(path) and "technique" not in text(path):
+        if path.endswith(".model.json") or "brush" in os.path.basename(path) and "technique" not in text(path):
             continue
         doc = json.loads(text(path))
         if not isinstance(doc, dict) or "technique" not in doc:
@@ -242,13 +242,45 @@ def scene_seeds():
             doc.pop("attribute", None)
             doc["max_rbfs"] = 2
         if "image" in doc:
-            doc["image"] = [32, 24] if tech == "rbf" else [200, 120]
+            doc["image"] = [32, 24] if tech == "rbf" else [160, 120] if tech == "sdof" else [200, 120]
+        if tech == "sdof" and isinstance(doc.get("size"), list):  # shapes of at most 64 px (scene.cpp)
+            doc["size"] = [min(v, 64) for v in doc["size"]]
+        if tech == "sdof" and doc.get("application") == "files":  # 36 files in 160x120
+            doc["row_height"] = 8
+        if isinstance(doc.get("dataset"), str) and doc["dataset"].startswith("flow:"):  # at most 2000 cells (scene.cpp)
+            doc["dataset"] = re.sub(r"cells=[0-9]+", "cells=800", doc["dataset"])
+        if tech == "flowfc" and isinstance(doc.get("grid"), int):
+            doc["grid"] = min(doc["grid"], 16)
+        procedural = doc.get("process", {}).get("procedural") if isinstance(doc.get("process"), dict) else None
+        if isinstance(procedural, dict):  # at most 64 sensors (scene.cpp)
+            procedural["sensors"] = min(procedural.get("sensors", 16), 48)
+            for ev in procedural.get("events", []):
+                if isinstance(ev.get("sensor"), int):
+                    ev["sensor"] = min(ev["sensor"], 47)
+        # the files a scene names are copied flat into the target's scratch folder (scene.cpp copy_bundled)
+        for key in ("brushes", "listing", "geojson"):
+            if isinstance(doc.get(key), str):
+                doc[key] = os.path.basename(doc[key])
+        if doc.get("twolevel") == "../twolevel/basins.json":
+            doc["twolevel"] = "twolevel_basins.json"
         put("scene", tech + "_" + os.path.basename(path)[:-5], dumps(doc))
     put("scene", "minimal_twolevel", dumps({"technique": "twolevel", "dataset": "gaussian-blob:size=16", "image": [16, 16]}))
     put("scene", "minimal_contour", dumps({"technique": "contour", "dataset": "ramp:size=8", "camera": {"azimuth": 10, "projection": "perspective", "fov": 30}}))
     put("scene", "minimal_parcoords", dumps({"technique": "parcoords", "dataset": "table:rows=50,dims=3,nan=0.1,text=1", "mode": "brush",
                                               "brushes": {"brushes": [{"type": "range", "axis": "x0", "range": [0.2, 0.6]}]}}))
     put("scene", "labels_path", dumps({"technique": "twolevel", "dataset": {"path": "in.nrrd"}, "labels": {"dataset": "phantom-labels:size=8"}}))
+    put("scene", "minimal_flowfc_brush", dumps({"technique": "flowfc", "mode": "brush", "dataset": "flow:cells=200,field=saddle,cell=hex",
+                                                 "derived": ["vorticity(velocity)"], "brushes": {"brushes": [
+                                                     {"name": "l", "type": "lasso", "axes": ["pressure", "|velocity|"], "polygon": [[0, 0], [1, 0.2], [0.5, 1]]},
+                                                     {"name": "r", "type": "range", "axis": "pressure", "range": [0.2, 0.6], "smooth": 10},
+                                                     {"type": "or", "of": ["l", "r"]}]}}))
+    put("scene", "minimal_processvis", dumps({"technique": "processvis", "mode": "layout", "dataset": "plant:tanks=2,pumps=1",
+                                               "process": {"procedural": {"sensors": 6, "group_size": 3, "duration": 20}}, "frames": 3,
+                                               "rotate_deg_per_frame": 10, "lod": {"lens": {"x": 10, "y": 10, "radius": 30}}}))
+    put("scene", "processvis_inline_bad", dumps({"technique": "processvis", "dataset": "plant", "process": {"description": "nope.json", "stream": "plant_stream.csv"}}))
+    put("scene", "minimal_sdof_shapes", dumps({"technique": "sdof", "dataset": "shapes", "application": "shapes", "image": [48, 32]}))
+    put("scene", "sdof_chess_bad_fen", dumps({"technique": "sdof", "dataset": "chess", "application": "chess", "image": [32, 32],
+                                               "fen": "8/8/8/8/8/8/8/8 w - - 0 1", "square": "e3", "relation": "covering"}))
     put("scene", "bad_technique", dumps({"technique": "nope", "dataset": "neghip"}))
     put("scene", "bad_json", '{"technique": "twolevel", "dataset": "neghip", "image": [1e400, 2]}')
     put("scene", "bad_image", dumps({"technique": "twolevel", "dataset": "neghip", "image": [0, 99999]}))
@@ -340,6 +372,127 @@ def results_seeds():
     put("results", "bad_top", '{"records": 3}')
 
 
+# ---- sdof's formats: FEN, the file listing, GeoJSON -----------------------------------------
+def fen_seeds():
+    clean("fen")
+    good = {"start": "rnbqkbnr/pppppppp/8/8/8/8/PPPPPPPP/RNBQKBNR w KQkq - 0 1",
+            "knight_e3": "4r1k1/q7/1b6/3n4/5p2/4N3/3P1PPP/2Q1R1K1 w - - 0 1",
+            "pins": "4k3/8/8/8/R3r3/8/4B3/4K3 b - - 3 40",
+            "en_passant_b": "r3k2r/pppp1ppp/8/8/4pP2/8/PPPPP1PP/R3K2R b Kq f3 0 12",
+            "en_passant_w": "4k3/8/8/3pP3/8/8/8/4K3 w - d6 0 2",
+            "split_digits": "4k3/44/11111111/8/8/8/8/K7 w - - 100000 99999",
+            "tabs": " 4k3/8/8/8/8/8/8/K7\tb\t-\t-\t0\t1\n"}
+    for name, fen in good.items():
+        put("fen", name, fen)
+    # the bad inputs of tests/sdof/chess_test.cpp
+    bad = {"bad_fields": "rnbqkbnr/pppppppp/8/8/8/8/PPPPPPPP/RNBQKBNR w KQkq -",
+           "bad_nine": "rnbqkbnr/pppppppp/9/8/8/8/PPPPPPPP/RNBQKBNR w KQkq - 0 1",
+           "bad_seven_ranks": "rnbqkbnr/pppppppp/8/8/8/PPPPPPPP/RNBQKBNR w KQkq - 0 1",
+           "bad_letter": "rnbqkbnr/ppppxppp/8/8/8/8/PPPPPPPP/RNBQKBNR w KQkq - 0 1",
+           "bad_no_king": "rnbq1bnr/pppppppp/8/8/8/8/PPPPPPPP/RNBQKBNR w KQkq - 0 1",
+           "bad_castling": "rnbqkbnr/pppppppp/8/8/8/8/PPPPPPPP/RNBQKBNR w QK - 0 1",
+           "bad_en_passant": "rnbqkbnr/pppppppp/8/8/8/8/PPPPPPPP/RNBQKBNR w KQkq e3 0 1",
+           "bad_halfmove": "rnbqkbnr/pppppppp/8/8/8/8/PPPPPPPP/RNBQKBNR w KQkq - -1 1",
+           "bad_fullmove": "rnbqkbnr/pppppppp/8/8/8/8/PPPPPPPP/RNBQKBNR w KQkq - 0 0",
+           "bad_big_clock": "rnbqkbnr/pppppppp/8/8/8/8/PPPPPPPP/RNBQKBNR w KQkq - 99999999999999999999 1"}
+    for name, fen in bad.items():
+        put("fen", name, fen)
+
+
+def listing_seeds():
+    clean("listing")
+    put("listing", "listing", text("scenes/sdof/listing.csv"))
+    put("listing", "typed", "name,size,modified,type\ndocs/,0,2026-12-10,directory\na.png,12,2026-12-10T08:59:59.5+01:00,image\n"
+                            "b.tar.gz,1e9,1970-01-01T00:00:00Z,\nc.cpp,3,2024-02-29,code\n\"q,\"\"x\"\"\",5,2026-12-10T23:59:60-12:00,other\n")
+    put("listing", "offsets", "name,size,modified\nx,1,2024-05-01T14:03Z\ny,2,2024-05-01T14:03:27.123456789-00:30\nz,3,0001-01-01\nw,4,9999-12-31T23:59:59+14:00\n")
+    put("listing", "one_row", "modified,size,name\n2024-05-01,1,only\n")
+    # the bad inputs of tests/sdof/applications_test.cpp
+    put("listing", "bad_no_date", "name,size,modified\na,1,2024-05-02\nb,2,\n")
+    put("listing", "bad_date", "name,size,modified\na,1,2024-05-02\nb,2,yesterday\n")
+    put("listing", "bad_size_column", "name,bytes,modified\na,1,2024-05-02\n")
+    put("listing", "bad_numeric_dates", "name,size,modified\na,1,20240502\n")
+    put("listing", "bad_no_rows", "name,size,modified\n")
+    put("listing", "bad_month", "name,size,modified\na,1,2024-13-02T25:61:00+99:99\n")
+
+
+def geojson_seeds():
+    clean("geojson")
+    town = json.loads(text("scenes/sdof/map.geojson"))
+    feats = town["features"]
+    by_layer = {}
+    for f in feats:  # the first two features of each layer
+        by_layer.setdefault(f["properties"]["layer"], []).append(f)
+    small = [f for fs in by_layer.values() for f in fs[:2]]
+    put("geojson", "town_small", dumps(dict(town, features=small)))
+    road = {"type": "Feature", "properties": {"layer": "roads"}, "geometry": {"type": "LineString", "coordinates": [[0, 0], [10, 5], [20, 0]]}}
+    poly = {"type": "Feature", "properties": {"layer": "parks"}, "geometry": {"type": "Polygon", "coordinates": [
+        [[0, 0], [8, 0], [8, 8], [0, 8], [0, 0]], [[2, 2], [4, 2], [4, 4], [2, 2]]]}}
+    multi = {"type": "Feature", "properties": {"layer": "water"}, "geometry": {"type": "GeometryCollection", "geometries": [
+        {"type": "MultiPoint", "coordinates": [[1, 1], [2, 3]]}, {"type": "MultiLineString", "coordinates": [[[0, 1], [1, 0]]]},
+        {"type": "MultiPolygon", "coordinates": [[[[5, 5], [6, 5], [6, 6], [5, 5]]]]}, {"type": "Point", "coordinates": [3, 3, 7]}]}}
+    put("geojson", "shapes", dumps({"type": "FeatureCollection", "features": [road, poly, multi]}))
+    put("geojson", "one_point", dumps({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {"layer": "pois"},
+                                                                                "geometry": {"type": "Point", "coordinates": [1e300, -1e300]}}]}))
+    put("geojson", "far_apart", dumps({"type": "FeatureCollection", "features": [dict(road, geometry={"type": "LineString", "coordinates": [[-1e308, 0], [1e308, 1]]})]}))
+    # the bad inputs of tests/sdof/applications_test.cpp
+    put("geojson", "bad_parse", '{"type": "FeatureCollection", "features": [\n{"type": "Feature",, }]}')
+    put("geojson", "bad_no_geometry", dumps({"type": "FeatureCollection", "features": [road, {"type": "Feature", "properties": {"layer": "x"}}]}))
+    put("geojson", "bad_coords", dumps({"type": "FeatureCollection", "features": [road, dict(road, geometry={"type": "LineString", "coordinates": [[0, "a"], [1]]})]}))
+    put("geojson", "bad_empty", dumps({"type": "FeatureCollection", "features": []}))
+    put("geojson", "bad_layer", dumps({"type": "FeatureCollection", "features": [dict(road, properties={"layer": 3})]}))
+    put("geojson", "bad_type", dumps({"type": "FeatureCollection", "features": [dict(road, geometry={"type": "Curve", "coordinates": []})]}))
+
+
+# ---- processvis's formats: the process description and stream ----------------------------------
+PROCESS_DESCRIPTION = {"sensors": [
+    {"id": "T1", "unit": "C", "range": [10, 90], "scale": [0, 100], "anchor": "tank0"},
+    {"id": "T2", "column": "temp2", "range": [10, 90], "anchor": [0, 0, 1]},
+    {"id": "P1", "range": [1, 5], "anchor": "pump0"}],
+    "groups": [{"id": "temps", "sensors": ["T1", "T2"], "lod": [
+        {"id": "led", "instrument": "led"},
+        {"id": "all", "instrument": "multigauge", "history": 4, "coarser": "avg"},
+        {"id": "avg", "instrument": "numeric", "size": [80, 30], "coarser": "led"}]}]}
+
+
+def process_description_seeds():
+    clean("process_description")
+    put("process_description", "plant", text("scenes/processvis/plant_process.json"))
+    put("process_description", "tests", dumps(PROCESS_DESCRIPTION))
+    levels = [{"id": "t", "instrument": "text", "intervals": [{"from": 0, "to": 1, "label": "low"}, {"from": 1, "to": 1e308, "label": "high"}],
+               "coarser": "i", "min_doi": 0.9, "caption": "x"},
+              {"id": "i", "instrument": "icon", "intervals": [{"from": -1, "to": 0, "label": "off"}], "coarser": "n", "min_doi": -1},
+              {"id": "n", "instrument": "numeric", "base": "hex", "digits": 6, "coarser": "tr"},
+              {"id": "tr", "instrument": "trace", "trace_seconds": 1e-6, "sensors": ["a"], "coarser": "b"},
+              {"id": "b", "instrument": "bars", "size": [1e-300, 1e300]}]
+    put("process_description", "instruments", dumps({"time_column": "t", "sensors": [
+        {"id": "a", "range": [0, 0], "anchor": "column0"}, {"id": "b", "range": [-1e308, 1e308], "scale": [-1, 1], "anchor": "pipe3"}],
+        "groups": [{"id": "g", "caption": "G", "sensors": ["a", "b"], "lod": levels}, {"id": "h", "sensors": ["b"]}]}))
+    d = json.dumps(PROCESS_DESCRIPTION)
+    # the bad inputs of tests/processvis/process_test.cpp
+    put("process_description", "bad_range", d.replace("[1, 5]", "[5, 1]"))
+    put("process_description", "bad_cycle", d.replace('{"id": "led", "instrument": "led"}', '{"id": "led", "instrument": "led", "coarser": "all"}'))
+    put("process_description", "bad_group_sensor", d.replace('["T1", "T2"]', '["T1", "T7"]'))
+    put("process_description", "bad_link", d.replace('"coarser": "led"', '"coarser": "lde"'))
+    put("process_description", "bad_part", d.replace('"pump0"', '"pump99"'))
+    put("process_description", "bad_no_anchor", d.replace(', "anchor": [0, 0, 1]', ''))
+    put("process_description", "bad_duplicate", d.replace('"id": "P1"', '"id": "T1"'))
+
+
+def process_stream_seeds():
+    clean("process_stream")
+    put("process_stream", "plant", text("scenes/processvis/plant_stream.csv"))
+    header = "time,L0,T0,L1,T1,T1b,P0,flow_feed,flow_reflux,S0,C0,N0\n"
+    put("process_stream", "one_sample", header + "0,50,53,73,50,48,3.5,15,9.5,1,80,0\n")
+    put("process_stream", "reordered", "N0,C0,S0,flow_reflux,flow_feed,P0,T1b,T1,L1,T0,L0,time,extra\n" + "0,1,2,3,4,5,6,7,8,9,10,-1e308,x\n" * 2)
+    put("process_stream", "holds", header + "0,1,1,1,1,1,1,1,1,1,1,1\n0,2,2,2,2,2,2,2,2,2,2,2\n1e308,3,3,3,3,3,3,3,3,3,3,3\n")
+    # the bad inputs of tests/processvis/process_test.cpp
+    put("process_stream", "bad_no_column", "time,L0,T0\n0,1,2\n")
+    put("process_stream", "bad_backwards", header + "0,1,1,1,1,1,1,1,1,1,1,1\n5,1,1,1,1,1,1,1,1,1,1,1\n4,1,1,1,1,1,1,1,1,1,1,1\n")
+    put("process_stream", "bad_value", header + "0,1,1,1,1,1,1,1,1,1,1,1\n1,1,hot,1,1,1,1,1,1,1,1,1\n")
+    put("process_stream", "bad_empty", header)
+    put("process_stream", "bad_nan_time", header + "nan,1,1,1,1,1,1,1,1,1,1,1\n")
+
+
 # ---- dictionaries (fuzz/dict/<format>.dict) ---------------------------------------------------
 JSON_TOKENS = ['"{"', '"}"', '"["', '"]"', '":"', '","', '"true"', '"false"', '"null"', '"-"', '"0"', '"1e400"', '"-1"',
                '"1.5"', '"\\\\u0000"', '"\\""', '"\\\\"', '"1e-400"', '"9223372036854775808"', '"-0"', '"NaN"']
@@ -422,6 +575,13 @@ def dicts():
     write_dict("exodus", [q(w) for w in exo])
     write_dict("csv", [q(w) for w in [",", "\\\"", "\\\"\\\"", "\\x0d\\x0a", "\\x0a", "\\xef\\xbb\\xbf", "nan", "inf", "1e308",
                                        "1e999", "-0", "+", "0x1p3", "Miles_per_Gallon", "Name", "delay"]])
+    write_dict("fen", [q(w) for w in ["/", " ", "8", "1", "w", "b", "-", "KQkq", "K", "Q", "k", "q", "P", "N", "B", "R", "p", "n", "r",
+                                       "e3", "d6", "a3", "h6", "0", "100000", "100001", "\\x09", "\\x0a"]])
+    write_dict("listing", [q(w) for w in [",", "\\\"", "\\x0a", "\\x0d\\x0a", "name", "size", "modified", "type", "directory", "text", "image",
+                                           "archive", "code", "other", "2024-05-01", "T", "Z", "+01:00", "-12:00", ":60", ".5", "0000", "9999",
+                                           "-02-29", "/", ".tar.gz", ".png", ".cpp", "1e308", "nan"]])
+    write_dict("process_stream", [q(w) for w in [",", "\\x0a", "time", "L0", "T0", "L1", "T1", "T1b", "P0", "flow_feed", "flow_reflux", "S0",
+                                                  "C0", "N0", "nan", "inf", "-inf", "1e308", "-0", "\\\""]])
     tokens = JSON_TOKENS
     fields = {
         "scene": literals(["core/scene.cpp", "core/camera.cpp", "core/transfer_function.cpp", "core/json_fields.cpp", "reference/twolevel/*.cpp",
@@ -432,7 +592,13 @@ def dicts():
         "brush": literals(["core/brush.cpp"]) + ["Miles_per_Gallon", "Cylinders", "Horsepower", "Weight_in_lbs", "x0", "x1", "x2", "x3", "a", "b", "c", "Name"],
         "suite": literals(["bench/runner/suite.cpp", "core/scene.cpp"]) + ["camera.azimuth", "camera.zoom", "image", "dataset"],
         "results": literals(["bench/runner/results_file.cpp", "bench/runner/compare.cpp", "bench/runner/record.cpp", "bench/runner/output_kinds.cpp"]),
+        "geojson": literals(["reference/sdof/map_app.cpp"]) + ["FeatureCollection", "Feature", "features", "geometry", "properties", "coordinates",
+                                                               "layer", "roads", "pois", "parks", "water"],
+        "process_description": literals(["reference/processvis/process.cpp", "reference/processvis/lod.cpp", "reference/processvis/anchoring.cpp"])
+                               + ["tank0", "tank1", "pump0", "pump1", "column0", "pipe3", "pipe4", "part0"],
     }
+    fields["scene"] = fields["scene"] + literals(["reference/sdof/*.cpp", "reference/flowfc/*.cpp", "reference/processvis/*.cpp",
+                                                  "datasets/src/procedural_flow.cpp", "datasets/src/procedural_plant.cpp"])
     for name, words in fields.items():
         write_dict(name, tokens + [qj(w) for w in sorted(set(words))])
 
@@ -441,6 +607,7 @@ if __name__ == "__main__":
     dicts()
     nrrd_seeds(); metaimage_seeds(); vtk_legacy_seeds(); vtk_xml_seeds(); plot3d_seeds(); exodus_seeds(); csv_seeds()
     scene_seeds(); rbf_model_seeds(); brush_seeds(); suite_seeds(); results_seeds()
+    fen_seeds(); listing_seeds(); geojson_seeds(); process_description_seeds(); process_stream_seeds()
     for d in sorted(os.listdir(CORPUS)):
         files = glob.glob(os.path.join(CORPUS, d, "*"))
         total = sum(os.path.getsize(f) for f in files)

@@ -14,7 +14,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 which=${1:-all}
 seconds=${2:-10}
-all_targets=(nrrd nrrd_detached nrrd_gzip metaimage vtk_legacy vtk_xml plot3d exodus csv scene rbf_model brush suite results)
+all_targets=(nrrd nrrd_detached nrrd_gzip metaimage vtk_legacy vtk_xml plot3d exodus csv scene rbf_model brush suite results fen listing geojson
+             process_description process_stream)
 if [ "$which" = all ]; then targets=("${all_targets[@]}"); else targets=("$which"); fi
 for t in "${targets[@]}"; do
   [ -f "fuzz/targets/$t.cpp" ] || { echo "fuzz.sh: no target '$t' (fuzz/targets/*.cpp: ${all_targets[*]})" >&2; exit 2; }
@@ -52,7 +53,7 @@ fi
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0:handle_abort=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 failed=()
-printf '%-14s %8s %10s %7s %7s %7s  %s\n' target seconds execs execs/s cov ft result
+printf '%-20s %8s %10s %7s %7s %7s  %s\n' target seconds execs execs/s cov ft result
 for t in "${targets[@]}"; do
   mkdir -p "$out/corpus/$t" "$out/artifacts/$t" "$out/logs"
   log="$out/logs/$t.log"
@@ -77,7 +78,7 @@ for t in "${targets[@]}"; do
   else
     result=ok
   fi
-  printf '%-14s %8s %10s %7s %7s %7s  %s\n' "$t" "$seconds" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "$result"
+  printf '%-20s %8s %10s %7s %7s %7s  %s\n' "$t" "$seconds" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "$result"
   [ "$found" = 0 ] || [ "$rc" != 0 ] || echo "  note: $found earlier artifact(s) in $out/artifacts/$t/"
 done
 if [ ${#failed[@]} -gt 0 ]; then

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: installs the Debian packages, builds Release and runs every test, then
 # builds the ASan+UBSan configuration and runs the core, reader, two-level, RBF (OpenCL host
-# included), parcoords, sdof, harness and conformance tests under it (CMakePresets.json "sanitize"
+# included), parcoords, sdof, flowfc, processvis, harness and conformance tests under it (CMakePresets.json "sanitize"
 # leaves out the slowest cases and the VTK peers' child processes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +13,7 @@ bash scripts/build.sh release
 ctest --preset release
 if [ "${FCV_SKIP_SANITIZE:-0}" != 1 ]; then
   bash scripts/build.sh sanitize fcv fcv_tests_core fcv_tests_datasets fcv_tests_twolevel fcv_tests_rbf fcv_tests_parcoords fcv_tests_sdof \
-    fcv_tests_harness fcv_tests_conformance
+    fcv_tests_flowfc fcv_tests_processvis fcv_tests_harness fcv_tests_conformance
   ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset sanitize
 fi
 

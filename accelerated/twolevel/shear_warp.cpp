@@ -15,10 +15,12 @@ namespace {
 
 // The projection of one style's voxels, chosen per style (the local mode, and the contour
 // compositing); `Hidden` keeps an invisible style's place in the segment order only.
-enum Kernel { kHidden, kDvr, kMip, kLmip, kSurface, kXray, kContourMip, kContourLmip, kContourBlend };
+// `VoxelColours` is DVR of the caller's pre-classified voxels (ObjectStyle::voxel_colours).
+enum Kernel { kHidden, kDvr, kMip, kLmip, kSurface, kXray, kContourMip, kContourLmip, kContourBlend, kVoxelColours };
 
 Kernel kernel_of(const ObjectStyle& s) {
   if (!s.visible) return kHidden;
+  if (s.voxel_colours) return kVoxelColours;
   switch (s.mode) {
     case LocalMode::Dvr: return kDvr;
     case LocalMode::Mip: return kMip;
@@ -205,7 +207,8 @@ void ShearWarpRenderer::flush(const Frame& frame, std::size_t pixel) {
     r.style = local.style;
     r.label = style.label;
     switch (kernel) {
-      case kDvr: {
+      case kDvr:
+      case kVoxelColours: {
         const Rgba sum(s[0], s[1], s[2], s[3]);
         r.value = sum[3];
         r.rgba = sum * style.opacity;
@@ -366,18 +369,25 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
     ++processed;
     float* s = local.state;
 
-    if constexpr (K == kDvr) {
+    if constexpr (K == kDvr || K == kVoxelColours) {
       // dvr_sample with the tables: opacity corrected for the slice step, Phong colour =
-      // colour * factor + highlight; composited front to back (FrontToBack::add).
+      // colour * factor + highlight (voxel colours: the colour as it is, voxel_colour_sample);
+      // composited front to back (FrontToBack::add).
       const float alpha_in = std::min(v->sample[3], 1.0f) * float(kCorrectionSteps);
       const int i = int(alpha_in);
       const float alpha = correction[i] + (alpha_in - float(i)) * (correction[i + 1] - correction[i]);
       if (alpha <= 0) continue;
-      const float k = shade_factor[v->normal], h = shade_highlight[v->normal];
       const float w = (1.0f - s[3]) * alpha;
-      s[0] += w * (v->sample[0] * k + h);
-      s[1] += w * (v->sample[1] * k + h);
-      s[2] += w * (v->sample[2] * k + h);
+      if constexpr (K == kDvr) {
+        const float k = shade_factor[v->normal], h = shade_highlight[v->normal];
+        s[0] += w * (v->sample[0] * k + h);
+        s[1] += w * (v->sample[1] * k + h);
+        s[2] += w * (v->sample[2] * k + h);
+      } else {
+        s[0] += w * v->sample[0];
+        s[1] += w * v->sample[1];
+        s[2] += w * v->sample[2];
+      }
       s[3] += w;
       if (terminate && s[3] * object_opacity >= termination) mark_opaque(pixel);
     } else if constexpr (K == kMip) {
@@ -453,6 +463,7 @@ void ShearWarpRenderer::project_band(const Frame& frame, int row_begin, int row_
         case kContourMip: go(KernelTag<kContourMip>{}); break;
         case kContourLmip: go(KernelTag<kContourLmip>{}); break;
         case kContourBlend: go(KernelTag<kContourBlend>{}); break;
+        case kVoxelColours: go(KernelTag<kVoxelColours>{}); break;
       }
     }
   }

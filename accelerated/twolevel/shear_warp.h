@@ -14,6 +14,8 @@
 // the object and re-enters it, as the reference's segments do. A final pass flushes every
 // pixel; the warp (bilinear, including the scale) gives the image.
 //
+// Styles with per-voxel colours (ObjectStyle::voxel_colours, voxel_objects_shear_warp.h) are
+// DVR of those colours without shading.
 // The representatives are made by the reference's per-mode math (representative.h); the
 // shading of voxels uses the tables of the lists' quantized directions (gradient_code.h, 12 bits
 // by default). Threads own bands of

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <stdexcept>
 
 namespace fcv::shearwarp {
 
@@ -14,6 +15,7 @@ namespace {
 // Whether a style can draw the voxel (see the header: voxels no style draws are left out).
 bool style_draws(const BoundScene& b, const ObjectStyle& style, float value, int i, int j, int k) {
   if (!style.visible) return false;
+  if (style.voxel_colours) return (*b.voxel_colours)[b.grid().index(i, j, k)][3] > 0;
   switch (style.mode) {
     case LocalMode::Dvr: return (*style.tf)(value)[3] * b.modulation(style, i, j, k) > 0;
     case LocalMode::Mip:
@@ -161,6 +163,11 @@ void VoxelLists::classify_entry(RenderList& list, const RenderListEntry& e) {
       const auto p = f.index(v.column, v.row, e.depth);
       v.sample = {0, 0, 0, 0};
       if (!style.visible) continue;
+      if (style.voxel_colours) {  // the caller's colour and opacity, as they are
+        const Eigen::Vector4f& c = (*b.voxel_colours)[b.grid().index(p[0], p[1], p[2])];
+        v.sample = {c[0], c[1], c[2], c[3]};
+        continue;
+      }
       const double m = b.modulation(style, p[0], p[1], p[2]);
       switch (style.mode) {
         case LocalMode::Dvr: {
@@ -236,6 +243,150 @@ void VoxelLists::update_runs(int threads) {
         lv.run_before = before[v];
         lv.run_after = after[v];
       }
+  });
+}
+
+bool VoxelLists::pre_classified_scene(const BoundScene& scene) {
+  if (!scene.scene.clip_planes.empty() || !scene.voxel_colours) return false;
+  for (std::size_t o = 0; o < scene.scene.object_count; ++o)
+    if (!scene.scene.styles[o].voxel_colours || scene.scene.styles[o].mode != LocalMode::Dvr) return false;
+  return true;
+}
+
+VoxelLists VoxelLists::pre_classified(const BoundScene& scene, int threads, unsigned axes, int gradient_bits) {
+  if (!pre_classified_scene(scene))
+    throw std::invalid_argument("VoxelLists::pre_classified: a style without voxel colours, or clipping planes");
+  VoxelLists lists(scene, gradient_bits, Empty{});
+  const Grid& g = scene.grid();
+  // Per voxel: its object (-1: none; what the runs compare, as update_runs' styles without
+  // clipping planes) and the object storing it (-1: none, or invisible, or opacity 0: style_draws).
+  std::vector<std::int16_t> object(g.voxel_count(), -1), stored_object(g.voxel_count(), -1);
+  const std::size_t slab = std::size_t(g.dims[0]) * std::size_t(g.dims[1]);
+  parallel_for(0, std::size_t(g.dims[2]), threads, [&](std::size_t k) {
+    for (std::size_t v = k * slab; v < (k + 1) * slab; ++v) {
+      const int o = scene.object_of_label[scene.labels.labels[v]];
+      if (o < 0) continue;
+      object[v] = std::int16_t(o);
+      if (scene.scene.styles[std::size_t(o)].visible && (*scene.voxel_colours)[v][3] > 0) stored_object[v] = std::int16_t(o);
+    }
+  });
+  for (int axis = 0; axis < 3; ++axis)
+    if (axes & (1u << axis)) lists.build_pre_classified_axis(axis, stored_object, object, threads);
+  return lists;
+}
+
+// Visits the voxels with index coordinate p[fixed] = at in memory order (x fastest), or in
+// reverse memory order: body(p, v). What the passes of build_pre_classified_axis read, so that
+// they stream through the grid whatever the principal axis.
+namespace {
+
+template <class Body>
+void for_each_in_plane(const Grid& g, int fixed, int at, bool reverse, const Body& body) {
+  std::array<int, 3> lo{0, 0, 0}, hi = g.dims;
+  lo[std::size_t(fixed)] = at;
+  hi[std::size_t(fixed)] = at + 1;
+  std::array<int, 3> p{};
+  if (!reverse) {
+    for (p[2] = lo[2]; p[2] < hi[2]; ++p[2])
+      for (p[1] = lo[1]; p[1] < hi[1]; ++p[1])
+        for (p[0] = lo[0]; p[0] < hi[0]; ++p[0]) body(p, g.index(p[0], p[1], p[2]));
+  } else {
+    for (p[2] = hi[2] - 1; p[2] >= lo[2]; --p[2])
+      for (p[1] = hi[1] - 1; p[1] >= lo[1]; --p[1])
+        for (p[0] = hi[0] - 1; p[0] >= lo[0]; --p[0]) body(p, g.index(p[0], p[1], p[2]));
+  }
+}
+
+}  // namespace
+
+// One principal axis of pre_classified(): the runs of equal object along the axis (as
+// update_runs), the stored voxels counted per (slice, row, object), the entries laid out by
+// depth, then object, and every voxel written at its row's cursor, so that each entry is by row,
+// then column (build_axis' order). Every pass runs over planes of one index axis in parallel,
+// each plane in memory order: the runs over planes across the principal axis (a ray lies in
+// one plane), the counts and the voxels over planes of constant depth or row (a cursor is
+// advanced by one plane only, in increasing column order).
+void VoxelLists::build_pre_classified_axis(int axis, const std::vector<std::int16_t>& stored_object,
+                                           const std::vector<std::int16_t>& object, int threads) {
+  const BoundScene& b = *scene_;
+  const Grid& g = b.grid();
+  RenderList& list = lists_[std::size_t(axis)];
+  list.frame = AxisFrame::of(axis);
+  const AxisFrame f = list.frame;
+  const int depths = g.dims[std::size_t(f.axis)], rows = g.dims[std::size_t(f.row)];
+  list.depth_count = depths;
+  std::array<int, 3> unit{0, 0, 0};
+  unit[std::size_t(f.axis)] = 1;
+  const std::size_t stride = g.index(unit[0], unit[1], unit[2]);
+
+  // Runs along the axis, before (forward pass) and after (backward pass) every voxel.
+  const int ray_plane = axis == 2 ? 1 : 2;  // an index axis across the principal one
+  const std::size_t last = std::size_t(depths - 1);
+  std::vector<std::uint16_t> before(g.voxel_count()), after(g.voxel_count());
+  parallel_for(0, std::size_t(g.dims[std::size_t(ray_plane)]), threads, [&](std::size_t q) {
+    for_each_in_plane(g, ray_plane, int(q), false, [&](const std::array<int, 3>& p, std::size_t v) {
+      const bool joined = p[std::size_t(axis)] > 0 && object[v] >= 0 && object[v] == object[v - stride];
+      before[v] = joined ? saturating(std::size_t(before[v - stride]) + 1) : 0;
+    });
+    for_each_in_plane(g, ray_plane, int(q), true, [&](const std::array<int, 3>& p, std::size_t v) {
+      const bool joined = std::size_t(p[std::size_t(axis)]) < last && object[v] >= 0 && object[v] == object[v + stride];
+      after[v] = joined ? saturating(std::size_t(after[v + stride]) + 1) : 0;
+    });
+  });
+
+  // Stored voxels per (slice, row, object), then the entries and each row's first voxel.
+  const int cursor_plane = axis == 1 ? f.axis : 2;  // the depth or the row axis, the outermost such
+  const std::size_t objects = b.scene.object_count;
+  auto slot = [&](const std::array<int, 3>& p, int o) {
+    return (std::size_t(p[std::size_t(f.axis)]) * std::size_t(rows) + std::size_t(p[std::size_t(f.row)])) * objects + std::size_t(o);
+  };
+  std::vector<std::uint32_t> cursor(std::size_t(depths) * std::size_t(rows) * objects, 0);
+  parallel_for(0, std::size_t(g.dims[std::size_t(cursor_plane)]), threads, [&](std::size_t q) {
+    for_each_in_plane(g, cursor_plane, int(q), false, [&](const std::array<int, 3>& p, std::size_t v) {
+      if (stored_object[v] >= 0) ++cursor[slot(p, stored_object[v])];
+    });
+  });
+  std::uint32_t total = 0;
+  for (int d = 0; d < depths; ++d)
+    for (std::size_t o = 0; o < objects; ++o) {
+      const std::uint32_t begin = total;
+      for (int r = 0; r < rows; ++r) {
+        std::uint32_t& c = cursor[(std::size_t(d) * std::size_t(rows) + std::size_t(r)) * objects + o];
+        const std::uint32_t n = c;
+        c = total;
+        total += n;
+      }
+      if (total == begin) continue;
+      RenderListEntry e;
+      e.object = int(o);
+      e.depth = d;
+      e.begin = begin;
+      e.end = e.end_mark = total;
+      e.runs = {{int(o), e.begin, e.end}};
+      list.entries.push_back(std::move(e));
+    }
+  list.voxels.resize(total);
+  list.keys.resize(total);
+
+  // The voxels, classified by their colours (classify_entry's voxel colours).
+  const bool has_normals = !b.gradients.g.empty();
+  parallel_for(0, std::size_t(g.dims[std::size_t(cursor_plane)]), threads, [&](std::size_t q) {
+    for_each_in_plane(g, cursor_plane, int(q), false, [&](const std::array<int, 3>& p, std::size_t v) {
+      const int o = stored_object[v];
+      if (o < 0) return;
+      const std::uint32_t at = cursor[slot(p, o)]++;
+      const int c = p[std::size_t(f.column)], r = p[std::size_t(f.row)];
+      ListVoxel& lv = list.voxels[at];
+      lv.column = std::uint16_t(c);
+      lv.row = std::uint16_t(r);
+      lv.normal = has_normals ? code_.encode(b.gradients.g[v]) : code_.zero();
+      lv.run_before = before[v];
+      lv.run_after = after[v];
+      lv.value = b.volume->values[v];
+      const Eigen::Vector4f& colour = (*b.voxel_colours)[v];
+      lv.sample = {colour[0], colour[1], colour[2], colour[3]};
+      list.keys[at] = (std::uint32_t(r) << 16) | std::uint32_t(c);
+    });
   });
 }
 

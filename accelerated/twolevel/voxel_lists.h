@@ -6,8 +6,9 @@
 // principal axis, sorted by depth. Empty space is never stored, so it is skipped for free.
 //
 // Beyond membership, a voxel is left out when no style of its object can draw it (a DVR voxel
-// the transfer function makes fully transparent, a contour voxel with surfaceness g = 0 —
-// thesis §3.3: "only voxels with g > 0 are stored" —, a surface voxel below the iso-value).
+// the transfer function, or its own voxel colour, makes fully transparent, a contour voxel with
+// surfaceness g = 0 — thesis §3.3: "only voxels with g > 0 are stored" —, a surface voxel below
+// the iso-value).
 // Each voxel keeps the length of its style's run along the axis (run_before/run_after), so
 // that the projection still splits a ray where it really leaves the object, as the
 // reference's segments do, and not where it merely crosses left-out voxels.
@@ -19,6 +20,7 @@
 #include "accelerated/twolevel/gradient_code.h"
 #include "reference/twolevel/bound_scene.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -49,6 +51,7 @@ struct ListVoxel {
   float value = 0;
   // The classification by the style the voxel is drawn in (VoxelLists::classify):
   //   dvr: transfer-function colour (r, g, b) and opacity x modulation;
+  //   dvr with voxel colours (ObjectStyle::voxel_colours): the caller's colour and opacity;
   //   mip, lmip, surface: [0] = modulation;  contour: [0] = g, [1] = modulation, [2] = level-line weight x g x modulation.
   std::array<float, 4> sample{};
 };
@@ -84,12 +87,28 @@ class VoxelLists {
   // quantized to `gradient_bits` bits (gradient_code.h). `scene` must outlive the lists.
   VoxelLists(const BoundScene& scene, int threads, int gradient_bits = kDefaultGradientBits);
 
+  // The same lists, built directly for a scene of pre-classified voxel objects (thesis §4.5;
+  // reference/twolevel/voxel_objects.h): every style draws voxel colours and there are no
+  // clipping planes, so a voxel is stored iff its object is visible and its opacity > 0, each
+  // entry is one style run, and the classification is the voxel's colour. One pass per axis
+  // over the slices (parallel, each slice's voxels written at offsets counted beforehand, so
+  // the layout does not depend on the thread count) instead of the generic sort, partition
+  // and classification. Equal, field by field, to VoxelLists(scene, threads, gradient_bits).
+  // Only the principal axes in `axes` (bit a: axis a) are built; the others stay empty (a
+  // renderer reads the list of its view's principal axis only). Throws std::invalid_argument
+  // unless pre_classified_scene(scene).
+  static VoxelLists pre_classified(const BoundScene& scene, int threads, unsigned axes = 7u,
+                                   int gradient_bits = kDefaultGradientBits);
+  static bool pre_classified_scene(const BoundScene& scene);
+
   // The quantization of the voxels' `normal` codes.
   const DirectionCode& code() const { return code_; }
 
   const RenderList& list(int axis) const { return lists_[std::size_t(axis)]; }
-  // Voxels stored per principal axis (each is stored three times).
-  std::size_t stored() const { return lists_[0].voxels.size(); }
+  // Voxels stored per principal axis (each is stored three times; by the axes built).
+  std::size_t stored() const {
+    return std::max({lists_[0].voxels.size(), lists_[1].voxels.size(), lists_[2].voxels.size()});
+  }
   std::size_t bytes() const;
 
   // After a change of the clipping planes: re-partitions every entry (behind the end mark:
@@ -100,7 +119,11 @@ class VoxelLists {
   void classify(int threads = 0);
 
  private:
+  struct Empty {};
+  VoxelLists(const BoundScene& scene, int gradient_bits, Empty) : scene_(&scene), code_(gradient_bits) {}
   void build_axis(int axis, const std::vector<std::uint16_t>& normals);
+  void build_pre_classified_axis(int axis, const std::vector<std::int16_t>& stored_object,
+                                 const std::vector<std::int16_t>& object, int threads);
   void partition_entry(RenderList& list, RenderListEntry& entry);
   void classify_entry(RenderList& list, const RenderListEntry& entry);
   void update_runs(int threads);

@@ -260,7 +260,9 @@ std::vector<OutputKind> make_kinds() {
        [](const RenderOutput& o) { return count_values(o.rows, "row"); }, rows_error},
       {"polylines", "mean_distance",
        {lower("mean_distance", "world"), lower("hausdorff", "world"), lower("line_count_rel", "")},
-       [](const RenderOutput& o) { return !o.polylines.empty(); }, polylines_nonfinite, polylines_error},
+       // an empty set is an output too when the variant counts its lines (no seeds: DOI = 1 nowhere)
+       [](const RenderOutput& o) { return !o.polylines.empty() || o.counters.count("lines") > 0; }, polylines_nonfinite,
+       polylines_error},
       {"boxes", "mean_displacement",
        {lower("mean_displacement", "px"), lower("max_displacement", "px")},
        [](const RenderOutput& o) { return !o.boxes.empty(); }, boxes_nonfinite, boxes_error},

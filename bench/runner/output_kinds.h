@@ -10,7 +10,8 @@
 //   rows       one value per row (a DOI column): rmse, max_abs, mean_abs, mismatch_fraction
 //              (rows differing by more than 1e-6)
 //   polylines  mean_distance and hausdorff between the two sets of lines (each vertex to the
-//              nearest segment of the other set, both ways), line_count_rel
+//              nearest segment of the other set, both ways), line_count_rel; an empty set is an
+//              output when the variant reports the counter `lines` (streamlines with no seeds)
 //   boxes      boxes paired by id: mean_displacement, max_displacement of their centres
 //   grid       a mesh resampled to voxels (core/voxel_grid.h): cell_mismatch_fraction (voxels whose
 //              cell differs, away from the reference's face ties), tie_mismatch_fraction (differing

@@ -8,10 +8,12 @@
 //  - brush: the DOI per cell, row by row (brush_doi_of_row), written on the mesh (.vtu) or as .csv.
 //  - scatterplot: the linked view of two attributes with the DOI as colour (scatterplot.h).
 // The locator is built in prepare (untimed); model_bytes is its size.
+#include "core/error.h"
 #include "core/registry.h"
 #include "datasets/flow_fields.h"
 #include "reference/flowfc/flow_cells.h"
 #include "reference/flowfc/flowfc_scene.h"
+#include "reference/flowfc/reference_modes.h"
 #include "reference/flowfc/resample.h"
 #include "reference/flowfc/scatterplot.h"
 
@@ -48,6 +50,14 @@ class FlowfcReference : public Variant {
  public:
   void prepare(const Scene& scene, const RenderSettings& settings) override {
     threads_ = settings.threads;
+    // Part 2's modes have references of their own (reference_modes.h).
+    const std::string mode = TechniqueRegistry::get("flowfc").mode_of(scene.json, scene.file.string()).name;
+    if (mode != "resample" && mode != "brush" && mode != "scatterplot") {
+      part2_ = make_reference_for_mode(mode);
+      if (!part2_) fail_input(scene.file.string() + ": mode", "mode '" + mode + "' has no reference in this build");
+      part2_->prepare(scene, settings);
+      return;
+    }
     s_ = load_flow_scene(scene);
     if (s_.mode == "resample") {
       geometry_ = grid_over(*s_.mesh, s_.longest_side, s_.file);
@@ -61,6 +71,7 @@ class FlowfcReference : public Variant {
   }
 
   RenderOutput render() override {
+    if (part2_) return part2_->render();
     if (s_.mode == "resample") return resample();
     if (s_.mode == "brush") return brush();
     RenderOutput out;
@@ -69,7 +80,10 @@ class FlowfcReference : public Variant {
     return out;
   }
 
-  std::size_t model_bytes() const override { return locator_ ? locator_->bytes() : (s_.cells ? s_.cells->bytes() : 0); }
+  std::size_t model_bytes() const override {
+    if (part2_) return part2_->model_bytes();
+    return locator_ ? locator_->bytes() : (s_.cells ? s_.cells->bytes() : 0);
+  }
 
  private:
   RenderOutput resample() const {
@@ -115,6 +129,7 @@ class FlowfcReference : public Variant {
   }
 
   int threads_ = 0;
+  std::unique_ptr<Variant> part2_;  // the reference of a part-2 mode
   FlowScene s_;
   VoxelGrid geometry_;
   std::unique_ptr<ReferenceLocator> locator_;

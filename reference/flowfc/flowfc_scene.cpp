@@ -34,7 +34,8 @@ using namespace scene_detail;
 FlowScene load_flow_scene(const Scene& scene) {
   const JsonFields f = scene.fields();
   f.warn_unknown({"technique", "dataset", "mode", "image", "camera", "budget", "reference", "labels", "derived", "grid", "lookup",
-                  "brushes", "doi", "scatterplot", "allow_fallback"});
+                  "brushes", "doi", "scatterplot", "allow_fallback",
+                  "streamlines", "mappings", "render"});
   FlowScene s;
   s.file = scene.file.string();
   s.mode = TechniqueRegistry::get("flowfc").mode_of(scene.json, s.file).name;
@@ -85,7 +86,7 @@ FlowScene load_flow_scene(const Scene& scene) {
     for (const auto& a : s.mesh->point_data) s.lookup.push_back(a.name);
     for (const auto& a : s.mesh->cell_data) s.lookup.push_back(a.name);
   }
-  if (s.mode == "resample") {
+  if (s.mode != "brush" && s.mode != "scatterplot") {  // every mode that resamples to the grid
     grid_over(*s.mesh, s.longest_side, s.file);  // a bad grid fails here, before any work
     s.lookup_cells = cell_arrays(*s.mesh, s.lookup, 0, s.file);
   }

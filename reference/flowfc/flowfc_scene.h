@@ -3,7 +3,10 @@
 // brush language with parcoords: core/brush.h), and what the mode needs:
 //   "resample"     the grid (resample.h): cell per voxel, the "lookup" attributes and the DOI;
 //   "brush"        the DOI per cell (rows, written as .csv or on the mesh as .vtu);
-//   "scatterplot"  the linked view of two attributes with the DOI as colour (scatterplot.h).
+//   "scatterplot"  the linked view of two attributes with the DOI as colour (scatterplot.h);
+//   part 2 ("streamlines", "trace", "isosurface", "render"; reference_modes.h): the grid as for
+//   "resample", and the mode's own fields ("streamlines", "mappings", "render"), which the
+//   mode's files parse.
 #pragma once
 #include "core/brush.h"
 #include "core/mesh.h"
@@ -20,14 +23,14 @@ namespace fcv::flowfc {
 
 struct FlowScene {
   std::string file;                       // the scene file, for messages
-  std::string mode;                       // "resample", "brush", "scatterplot"
+  std::string mode;                       // "resample", "brush", "scatterplot", or a part-2 mode
   std::shared_ptr<const Mesh> mesh;       // the data set with its derived attributes added
   std::shared_ptr<const Table> cells;     // attribute_table(*mesh, AttributeSite::Cells)
   AxisView view;                          // default_axis_view(*cells): the brushes' columns
   std::optional<BrushSet> brushes;        // "brushes": a brush file or an inline brush document
   int longest_side = 512;                 // "grid": voxels along the longest side (resample)
   std::vector<std::string> lookup;        // "lookup": attributes looked up into the grid
-  std::vector<CellArray> lookup_cells;    // ... their values per cell (resample mode; computed while loading)
+  std::vector<CellArray> lookup_cells;    // ... their values per cell (every mode but brush and scatterplot; computed while loading)
   std::string analytic_field;             // the procedural flow's field ("rotation", ...); empty otherwise
 };
 

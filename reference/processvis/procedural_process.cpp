@@ -23,11 +23,14 @@ double procedural_process_uniform(std::uint64_t seed, std::uint64_t a, std::uint
 enum ProceduralStream : std::uint64_t { kPeriodStream = 1, kPhaseStream = 2, kAnchorStream = 3 };
 
 int procedural_event_sensor(const JsonFields& e, int sensors) {
+  if (!e.has("sensor")) e.fail("sensor", "missing required field (a sensor index or id s<k>)");
   const auto& v = e.json().at("sensor");
   int s = -1;
   if (v.is_string()) {
     const std::string id = v.get<std::string>();
-    if (id.size() > 1 && id[0] == 's' && id.find_first_not_of("0123456789", 1) == std::string::npos) s = std::stoi(id.substr(1));
+    // at most 9 digits: std::stoi cannot overflow (and every index above 10^5 is out of range anyway)
+    if (id.size() > 1 && id.size() <= 10 && id[0] == 's' && id.find_first_not_of("0123456789", 1) == std::string::npos)
+      s = std::stoi(id.substr(1));
   } else {
     s = int(e.integer("sensor", std::nullopt, 0));
   }

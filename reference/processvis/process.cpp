@@ -32,6 +32,7 @@ constexpr double kDefaultScaleMargin = 0.25;
 
 // A JSON array of sensor ids as indices; InputError naming the field for an unknown id.
 std::vector<int> process_sensor_list(const JsonFields& parent, const std::string& key, const ProcessDescription& d) {
+  if (!parent.has(key)) parent.fail(key, "missing required field (a non-empty array of sensor ids)");
   const auto& v = parent.json().at(key);
   if (!v.is_array() || v.empty()) parent.fail(key, "expected a non-empty array of sensor ids");
   std::vector<int> out;
@@ -67,6 +68,7 @@ SensorSpec parse_sensor(const JsonFields& f) {
     s.scale_min = range[0] - margin;
     s.scale_max = range[1] + margin;
   }
+  if (!f.has("anchor")) f.fail("anchor", "missing required field (a part name or a point [x, y, z])");
   const auto& a = f.json().at("anchor");
   if (a.is_string()) {
     s.anchor_part = a.get<std::string>();

@@ -147,7 +147,7 @@ struct Fit {
   draw2d::Point operator()(draw2d::Point p) const { return {off_x + (p.x - x_min) * scale, off_y + (y_max - p.y) * scale}; }
 };
 
-Fit fit_extent(const std::vector<Feature>& features, int width, int height, double margin) {
+Fit fit_extent(const std::vector<Feature>& features, int width, int height, double margin, const std::string& file) {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   auto grow = [&](const draw2d::Point& p) { x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y); };
   for (const auto& f : features) {
@@ -156,6 +156,8 @@ Fit fit_extent(const std::vector<Feature>& features, int width, int height, doub
       for (const auto& r : poly) std::for_each(r.begin(), r.end(), grow);
     std::for_each(f.shapes.points.begin(), f.shapes.points.end(), grow);
   }
+  // positions are finite, but two of them more than DBL_MAX apart would scale by 0 and place every shape at NaN
+  if (!std::isfinite(x1 - x0) || !std::isfinite(y1 - y0)) fail_input(file, "the features' extent is too large (positions more than 1.8e308 apart)");
   const double span_x = std::max(x1 - x0, 1e-12), span_y = std::max(y1 - y0, 1e-12);
   Fit fit;
   fit.scale = std::min((width - 2 * margin) / span_x, (height - 2 * margin) / span_y);
@@ -227,7 +229,8 @@ Object layer_object(const std::string& name, double relevance, const std::vector
 Frame build_map(const Scene& scene, int /*threads*/) {
   const JsonFields f = scene.fields();
   const std::string layer_property = f.string("layer_property", "layer");
-  const std::vector<Feature> features = read_features(input_file(scene, f, "geojson"), layer_property);
+  const std::filesystem::path geojson = input_file(scene, f, "geojson");
+  const std::vector<Feature> features = read_features(geojson, layer_property);
   const double margin = f.number("margin", kDefaultMargin, 0.0, kMaxMargin);
   const double default_relevance = f.number("default_relevance", 0.0, 0.0, 1.0);
 
@@ -260,7 +263,7 @@ Frame build_map(const Scene& scene, int /*threads*/) {
   frame.width = scene.width;
   frame.height = scene.height;
   if (2 * margin >= std::min(frame.width, frame.height)) f.fail("margin", "leaves no room in the frame");
-  const Fit fit = fit_extent(features, frame.width, frame.height, margin);
+  const Fit fit = fit_extent(features, frame.width, frame.height, margin, geojson.string());
   frame.objects.push_back(draw::background_object(frame.width, frame.height, kLand));
   for (const auto& name : layers) {
     const double r = relevance.count(name) ? relevance[name] : default_relevance;

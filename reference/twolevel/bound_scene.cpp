@@ -1,12 +1,25 @@
 #include "reference/twolevel/bound_scene.h"
 
+#include "core/error.h"
 #include "reference/twolevel/distance_field.h"
 
 namespace fcv {
 
 BoundScene bind_scene(TwoLevelScene scene, std::shared_ptr<const Volume> volume, LabelVolume labels,
-                      const std::string& file, int threads) {
+                      const std::string& file, int threads, std::shared_ptr<const VoxelColours> voxel_colours) {
+  for (std::size_t i = 0; i < scene.styles.size(); ++i) {
+    const ObjectStyle& style = scene.styles[i];
+    if (!style.voxel_colours) continue;
+    if (style.mode != LocalMode::Dvr)
+      fail_input(file, "objects[" + std::to_string(i) + "]: voxel colours are drawn in mode dvr only, got " +
+                           to_string(style.mode));
+    if (!voxel_colours || voxel_colours->size() != volume->grid.voxel_count())
+      fail_input(file, "objects[" + std::to_string(i) + "] draws voxel colours: expected one colour per voxel (" +
+                           std::to_string(volume->grid.voxel_count()) + "), got " +
+                           std::to_string(voxel_colours ? voxel_colours->size() : 0));
+  }
   BoundScene b;
+  b.voxel_colours = std::move(voxel_colours);
   b.scene = std::move(scene);
   b.volume = std::move(volume);
   b.labels = std::move(labels);

@@ -7,6 +7,8 @@
 #include "core/volume.h"
 #include "reference/twolevel/twolevel_scene.h"
 
+#include <Eigen/Core>
+
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -14,6 +16,10 @@
 #include <vector>
 
 namespace fcv {
+
+// Per voxel (x fastest, like the volume): straight colour (r, g, b, already lit) and opacity
+// per voxel length, the colours of the styles drawn with ObjectStyle::voxel_colours.
+using VoxelColours = std::vector<Eigen::Vector4f>;
 
 struct BoundScene {
   TwoLevelScene scene;
@@ -24,6 +30,7 @@ struct BoundScene {
   DataSummary summary;
   std::vector<int> object_of_label;             // 65536 entries: object index or -1
   double voxel_length = 1;                      // world length of one voxel (smallest spacing)
+  std::shared_ptr<const VoxelColours> voxel_colours;  // null unless a style draws voxel colours
 
   const Grid& grid() const { return volume->grid; }
   // Style index drawn at voxel (i, j, k) of object `object` (-1: dropped by a clipping plane);
@@ -34,8 +41,10 @@ struct BoundScene {
   double gradient_magnitude(int i, int j, int k) const;
 };
 
-// `file` names the scene in warnings.
+// `file` names the scene in warnings. `voxel_colours` is needed (one per voxel) when a style
+// draws voxel colours (ObjectStyle::voxel_colours), and ignored otherwise.
 BoundScene bind_scene(TwoLevelScene scene, std::shared_ptr<const Volume> volume, LabelVolume labels,
-                      const std::string& file, int threads);
+                      const std::string& file, int threads,
+                      std::shared_ptr<const VoxelColours> voxel_colours = nullptr);
 
 }  // namespace fcv

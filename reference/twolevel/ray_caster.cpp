@@ -83,8 +83,10 @@ std::size_t index_of_first_local_maximum(const std::vector<double>& v, double th
 }  // namespace
 
 TwoLevelRayCaster::TwoLevelRayCaster(TwoLevelScene scene, std::shared_ptr<const Volume> volume, LabelVolume labels,
-                                     const std::string& file, int threads) {
-  BoundScene b = bind_scene(std::move(scene), std::move(volume), std::move(labels), file, threads);
+                                     const std::string& file, int threads,
+                                     std::shared_ptr<const VoxelColours> voxel_colours) {
+  BoundScene b = bind_scene(std::move(scene), std::move(volume), std::move(labels), file, threads,
+                            std::move(voxel_colours));
   scene_ = std::move(b.scene);
   volume_ = std::move(b.volume);
   labels_ = std::move(b.labels);
@@ -94,12 +96,14 @@ TwoLevelRayCaster::TwoLevelRayCaster(TwoLevelScene scene, std::shared_ptr<const 
   object_of_label_ = std::move(b.object_of_label);
   voxel_length_ = b.voxel_length;
   step_ = scene_.step_voxels * voxel_length_;
+  voxel_colours_ = std::move(b.voxel_colours);
 }
 
 std::size_t TwoLevelRayCaster::model_bytes() const {
   std::size_t bytes = volume_->bytes() + labels_.labels.size() * sizeof(std::uint16_t) +
                       gradients_.g.size() * sizeof(Eigen::Vector3f);
   for (const auto& [label, d] : distances_) bytes += d.bytes();
+  if (voxel_colours_) bytes += voxel_colours_->size() * sizeof(Eigen::Vector4f);
   return bytes;
 }
 
@@ -215,7 +219,10 @@ Representative TwoLevelRayCaster::represent(const Segment& segment, const Ray& r
   r.t_enter = segment.t_enter;
   r.t_exit = segment.t_exit;
   switch (style.mode) {
-    case LocalMode::Dvr: represent_dvr(s, style, r); break;
+    case LocalMode::Dvr:
+      if (style.voxel_colours) represent_voxel_colours(s, style, r);
+      else represent_dvr(s, style, r);
+      break;
     case LocalMode::Mip:
     case LocalMode::Lmip: represent_maximum(s, style, r); break;
     case LocalMode::Surface: represent_surface(s, style, r); break;
@@ -239,6 +246,50 @@ void TwoLevelRayCaster::represent_dvr(const Sampler& s, const ObjectStyle& style
     const Eigen::Vector3d p = s.at(t);
     const Eigen::Vector3d normal = normal_from_gradient(gradient(p));
     over.add(dvr_sample(tf, modulation(style, p), (b - a) / voxel_length_, normal, s.view, scene_.material));
+  }
+  r.value = over.sum[3];
+  r.rgba = over.sum * style.opacity;
+}
+
+// Pre-classified voxel objects (thesis §4.5, voxel_objects.h) at continuous index position p:
+// trilinear interpolation of the premultiplied colours of the voxels of object `label`, the
+// voxels of every other object counting as transparent (so that no colour of a neighbouring
+// object bleeds in and an object fades out over the half voxel at its border). Clamped to the
+// grid like sample_trilinear (core/sampling.h).
+Rgba TwoLevelRayCaster::voxel_colour(std::uint16_t label, const Eigen::Vector3d& p_index) const {
+  const Grid& g = labels_.grid;
+  int i0[3], i1[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a) {
+    const double c = std::clamp(p_index[a], 0.0, double(g.dims[a] - 1));
+    i0[a] = std::min(int(std::floor(c)), g.dims[a] - 1);
+    i1[a] = std::min(i0[a] + 1, g.dims[a] - 1);
+    f[a] = c - i0[a];
+  }
+  Rgba sum = Rgba::Zero();
+  for (int corner = 0; corner < 8; ++corner) {
+    const int x = corner & 1 ? i1[0] : i0[0], y = corner & 2 ? i1[1] : i0[1], z = corner & 4 ? i1[2] : i0[2];
+    const double w = (corner & 1 ? f[0] : 1 - f[0]) * (corner & 2 ? f[1] : 1 - f[1]) * (corner & 4 ? f[2] : 1 - f[2]);
+    const std::size_t v = g.index(x, y, z);
+    if (w == 0 || labels_.labels[v] != label) continue;
+    const Eigen::Vector4d c = (*voxel_colours_)[v].cast<double>();
+    sum += w * premultiplied(c.head<3>(), c[3]);
+  }
+  return sum;
+}
+
+// Voxel objects (thesis §4.5): DVR of the caller's colours (voxel_colour above), at the
+// midpoints of the fine-step intervals, opacity corrected for the interval's length as
+// dvr_sample does, no shading; the object opacity applies to the whole representative.
+void TwoLevelRayCaster::represent_voxel_colours(const Sampler& s, const ObjectStyle& style, Representative& r) const {
+  const std::vector<double> ends = s.points();
+  FrontToBack over;
+  for (std::size_t k = 0; k + 1 < ends.size() && !over.saturated(); ++k) {
+    const double a = ends[k], b = ends[k + 1];
+    if (s.samples) ++*s.samples;
+    const Rgba c = voxel_colour(r.label, s.at(0.5 * (a + b)));
+    if (c[3] <= 0) continue;
+    over.add(voxel_colour_sample(c, (b - a) / voxel_length_));
   }
   r.value = over.sum[3];
   r.rgba = over.sum * style.opacity;

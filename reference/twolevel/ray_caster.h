@@ -7,13 +7,15 @@
 // is walked cell by cell (3D DDA) and a segment ends exactly where it leaves its object's
 // cells, or where a clipping plane cuts it; (2) each segment is sampled at the fixed fine
 // step with trilinear interpolation and reduced to one representative by its object's
-// local mode (representative.h); (3) the representatives combine by the global mode.
+// local mode (representative.h), or, for pre-classified voxel objects (voxel_objects.h), by
+// DVR of the caller's per-voxel colours; (3) the representatives combine by the global mode.
 // Double precision throughout; rows are rendered in parallel, each pixel independently, so
 // images do not depend on the thread count.
 #pragma once
 #include "core/camera.h"
 #include "core/gradient.h"
 #include "core/image.h"
+#include "reference/twolevel/bound_scene.h"
 #include "reference/twolevel/representative.h"
 #include "reference/twolevel/twolevel_scene.h"
 
@@ -43,9 +45,11 @@ class TwoLevelRayCaster {
  public:
   // Binds a parsed scene to its data: resolves the scene's defaults against the data,
   // computes the gradients (when a mode needs them) and the distance fields once.
-  // `file` names the scene in warnings.
+  // `file` names the scene in warnings. `voxel_colours`: the per-voxel colours of styles
+  // drawn with ObjectStyle::voxel_colours (bind_scene, bound_scene.h).
   TwoLevelRayCaster(TwoLevelScene scene, std::shared_ptr<const Volume> volume, LabelVolume labels,
-                    const std::string& file, int threads = 0);
+                    const std::string& file, int threads = 0,
+                    std::shared_ptr<const VoxelColours> voxel_colours = nullptr);
 
   // The segments of a ray (world frame of core/camera.h) inside the volume's bounding box.
   std::vector<Segment> segments(const Ray& ray) const;
@@ -70,6 +74,8 @@ class TwoLevelRayCaster {
   Eigen::Vector3d gradient(const Eigen::Vector3d& p_index) const;
 
   void represent_dvr(const Sampler& s, const ObjectStyle& style, Representative& r) const;
+  void represent_voxel_colours(const Sampler& s, const ObjectStyle& style, Representative& r) const;
+  Rgba voxel_colour(std::uint16_t label, const Eigen::Vector3d& p_index) const;
   void represent_maximum(const Sampler& s, const ObjectStyle& style, Representative& r) const;
   void represent_surface(const Sampler& s, const ObjectStyle& style, Representative& r) const;
   void represent_xray(const Sampler& s, const ObjectStyle& style, Representative& r) const;
@@ -84,6 +90,7 @@ class TwoLevelRayCaster {
   std::vector<int> object_of_label_;            // 65536 entries: object index or -1
   double voxel_length_ = 1;                     // world length of one voxel (smallest spacing)
   double step_ = 0.25;                          // world length of the fine step
+  std::shared_ptr<const VoxelColours> voxel_colours_;  // null unless a style draws voxel colours
 };
 
 }  // namespace fcv

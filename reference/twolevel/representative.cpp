@@ -19,6 +19,12 @@ Rgba dvr_sample(const Eigen::Vector4f& tf_rgba, double modulation, double length
   return premultiplied(phong_headlight(tf_rgba.head<3>().cast<double>(), normal, view_dir, material), alpha);
 }
 
+Rgba voxel_colour_sample(const Rgba& c, double length_voxels) {
+  if (!(c[3] > 0)) return Rgba::Zero();
+  const double alpha = corrected(c[3], length_voxels);
+  return c * (alpha / c[3]);  // straight colour c.rgb / c.a at the corrected opacity
+}
+
 Rgba mip_representative(const ObjectStyle& style, double value, double modulation) {
   const Eigen::Vector4f c = (*style.tf)(value);
   return premultiplied(c.head<3>().cast<double>(), std::clamp(double(c[3]) * modulation, 0.0, 1.0) * style.opacity);

@@ -57,6 +57,11 @@ inline Rgba premultiplied(const Eigen::Vector3d& colour, double alpha) {
 Rgba dvr_sample(const Eigen::Vector4f& tf_rgba, double modulation, double length_voxels,
                 const Eigen::Vector3d& normal, const Eigen::Vector3d& view_dir, const PhongMaterial& material);
 
+// A voxel-object sample (thesis §4.5, voxel_objects.h) over an interval of `length_voxels`:
+// the interpolated premultiplied colour (opacity per voxel length) with its opacity corrected
+// for the interval as in dvr_sample, the colour (already lit by the caller) kept.
+Rgba voxel_colour_sample(const Rgba& premultiplied_per_voxel, double length_voxels);
+
 // MIP and LMIP: the transfer function at the (local) maximum, times modulation and the
 // object opacity.
 Rgba mip_representative(const ObjectStyle& style, double value, double modulation);

@@ -253,6 +253,7 @@ bool TwoLevelScene::needs_gradients() const {
     return true;
   for (const auto& s : styles) {
     if (!s.visible) continue;
+    if (s.mode == LocalMode::Dvr && s.voxel_colours) continue;  // already lit by the caller
     if (s.mode == LocalMode::Dvr || s.mode == LocalMode::Surface || s.mode == LocalMode::Contour) return true;
     if (s.modulation.source == OpacityModulation::Source::GradientMagnitude) return true;
   }

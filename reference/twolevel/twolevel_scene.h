@@ -86,6 +86,10 @@ struct ObjectStyle {
   ContourStyle contour;
   OpacityModulation modulation;
   int clipped_from = -1;                   // for the style of a clipped part: the object it came from
+  // Pre-classified voxel objects (RTVR's objects, thesis §4.5; reference/twolevel/voxel_objects.h):
+  // colour and opacity per voxel from the caller (BoundScene::voxel_colours), no transfer
+  // function, no modulation, no further shading. Only with mode dvr; `opacity` still applies.
+  bool voxel_colours = false;
 };
 
 // A clipping plane cutting chosen objects (thesis §2.3.4, Figs. 2.7, 2.10c). The clipped

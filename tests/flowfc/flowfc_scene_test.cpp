@@ -97,7 +97,7 @@ TEST(FlowScene, BadFieldsNameTheFileAndField) {
   d["dataset"] = "gaussian-blob:size=8";
   EXPECT_NE(load_error(d).find("needs a mesh"), std::string::npos) << load_error(d);
   d = scene_doc("brush");
-  d["mode"] = "render";
+  d["mode"] = "volume-render";  // no such mode (part 2 has "render")
   EXPECT_NE(load_error(d).find("mode"), std::string::npos) << load_error(d);
 }
 

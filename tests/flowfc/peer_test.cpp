@@ -4,26 +4,37 @@
 // looked up through it, and the grids at 1 and 2 threads.
 //   embree-bvh tests every candidate with the reference's own cell test and keeps the smallest ID:
 //     its grid must equal the reference's voxel for voxel, ties included, at any thread count.
-//   vtk-probe and vtk-resample-to-image locate with VTK's own cell tests and takes the first cell its locator finds; vtkTetra
-//     accepts barycentric coordinates down to -1e-3: where it differs from the reference, VTK's
-//     tetrahedron holds the centre within that band (checked voxel by voxel), at most
-//     kVtkMismatchMax of the voxels (measured 0.93 % on the tetrahedra, 0 on the hexahedra), and
-//     the same grid at 1 and 2 threads (measured deterministic).
+//   vtk-probe and vtk-resample-to-image run VTK's image probe (vtkProbeFilter::ProbePointsImageData):
+//     in parallel over the cells, each cell writes its ID to the voxel centres its EvaluatePosition
+//     accepts (vtkTetra: barycentric coordinates down to -1e-3), the last writer wins. So at 1
+//     thread a voxel holds the largest ID VTK accepts there (checked voxel by voxel against VTK's
+//     own cell test); where that differs from the reference, VTK's tetrahedron holds the centre
+//     within the band, at most kVtkMismatchMax of the voxels (measured 0.93 % on the tetrahedra,
+//     0 on the hexahedra). At 2 threads the writes to a voxel that two cells accept race: the grid
+//     may differ from the 1-thread one there and only there (measured: 1 voxel of 3456 in about
+//     1 run of 4 under load, of the 56 (1.6 %) such voxels on the tetrahedra; the hexahedra have
+//     none, so their grids are the same at any thread count).
 #include "core/error.h"
 #include "core/registry.h"
 #include "core/scene.h"
 #include "reference/flowfc/flow_cells.h"
 #include "reference/flowfc/flowfc_scene.h"
 #include "reference/flowfc/resample.h"
+#include "datasets/vtk_mesh.h"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <vtkCell.h>
+#include <vtkGenericCell.h>
+#include <vtkNew.h>
+#include <vtkUnstructuredGrid.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace fcv::test::flowfc_peer_test {
 namespace {
@@ -89,6 +100,36 @@ Mismatch mismatch(const VoxelGrid& ref, const VoxelGrid& got) {
   return m;
 }
 
+// The cells VTK's image probe accepts at each voxel centre, ascending (the rule of
+// vtkProbeFilter::ProbeImagePointsInCell: the centres within the cell's bounding box whose
+// EvaluatePosition says inside, at a distance^2 <= 1e-6 of the cell's diagonal^2).
+std::vector<std::vector<int>> vtk_accepting_cells(const Mesh& mesh, const VoxelGrid& g) {
+  const auto source = mesh_to_vtk(mesh);
+  std::vector<std::vector<int>> accepting(g.voxels());
+  vtkNew<vtkGenericCell> cell;
+  std::vector<double> weights(std::size_t(source->GetMaxCellSize()));
+  for (vtkIdType c = 0; c < source->GetNumberOfCells(); ++c) {
+    source->GetCell(c, cell);
+    double b[6];
+    cell->GetBounds(b);
+    std::array<int, 3> lo{}, hi{};
+    for (std::size_t a = 0; a < 3; ++a) {
+      lo[a] = std::max(0, int(std::ceil((b[2 * a] - g.origin[a]) / g.spacing[a])));
+      hi[a] = std::min(g.dims[a] - 1, int(std::floor((b[2 * a + 1] - g.origin[a]) / g.spacing[a])));
+    }
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          double x[3] = {g.origin[0] + i * g.spacing[0], g.origin[1] + j * g.spacing[1], g.origin[2] + k * g.spacing[2]};
+          double pcoords[3], dist2 = 0;
+          int sub = 0;
+          if (cell->EvaluatePosition(x, nullptr, sub, pcoords, dist2, weights.data()) == 1 && dist2 <= 1e-6 * cell->GetLength2())
+            accepting[g.index(i, j, k)].push_back(int(c));
+        }
+  }
+  return accepting;
+}
+
 TEST(FlowfcPeer, EmbreeBvhFindsTheReferencesCellEverywhere) {
   for (const std::string& ds : {kTets, kHexes}) {
     const Scene scene = resample_scene(ds);
@@ -127,37 +168,55 @@ TEST(FlowfcPeer, EmbreeBvhIsTheSameAtOneAndTwoThreads) {
 }
 
 TEST(FlowfcPeer, VtkPeersAgreeWithTheReferenceAwayFromTies) {
-  for (const std::string variant : {"vtk-probe", "vtk-resample-to-image"}) {
-    for (const std::string& ds : {kTets, kHexes}) {
-    SCOPED_TRACE(variant);
+  for (const std::string& ds : {kTets, kHexes}) {
     const Scene scene = resample_scene(ds);
     const VoxelGrid ref = reference_grid(scene);
-    const RenderOutput one = run_variant(variant, scene, 1);
-    const Mismatch m = mismatch(ref, one.grid);
-    const double off = double(m.off_tie) / double(ref.voxels());
-    RecordProperty(variant + "_off_tie_mismatch_" + std::string(ds == kTets ? "tets" : "hexes"), std::to_string(off));
-    EXPECT_LE(off, kVtkMismatchMax) << ds << ": " << m.off_tie << " of " << ref.voxels() << " voxels (ties: " << m.ties << ", differing there "
-                                    << m.at_tie << ")";
-    EXPECT_FALSE(one.code_path.empty());
-    if (ds == kTets) {  // where VTK differs, its tetrahedron holds the centre within VTK's band
-      const flowfc::FlowScene fs = flowfc::load_flow_scene(scene);
-      std::size_t checked = 0;
-      for (int k = 0; k < ref.dims[2]; ++k)
-        for (int j = 0; j < ref.dims[1]; ++j)
-          for (int i = 0; i < ref.dims[0]; ++i) {
-            const std::size_t v = ref.index(i, j, k);
-            if (ref.cell[v] == one.grid.cell[v] || one.grid.cell[v] == kOutsideCell) continue;
-            const double l = min_barycentric(*fs.mesh, std::size_t(one.grid.cell[v]), ref.centre(i, j, k));
-            EXPECT_LT(l, 0) << "voxel " << v << ": the reference missed a containing cell";
-            EXPECT_GE(l, -kVtkTetraTolerance * (1 + 1e-6)) << "voxel " << v;
-            ++checked;
-          }
-      EXPECT_EQ(checked, m.off_tie + m.at_tie);
-    }
-    // measured: VTK's probe gives the same grid at 1 and 2 SMP threads (every voxel's search is its own)
-    const RenderOutput two = run_variant(variant, scene, 2);
-    EXPECT_EQ(one.grid.cell, two.grid.cell) << ds;
-    EXPECT_EQ(two.counters.at("smp_threads"), 2);
+    const flowfc::FlowScene fs = flowfc::load_flow_scene(scene);
+    const std::vector<std::vector<int>> accepting = vtk_accepting_cells(*fs.mesh, ref);
+    const std::size_t ambiguous = std::size_t(std::count_if(accepting.begin(), accepting.end(), [](const auto& a) { return a.size() > 1; }));
+    RecordProperty(std::string("vtk_ambiguous_voxels_") + (ds == kTets ? "tets" : "hexes"), std::to_string(ambiguous));
+    for (const std::string variant : {"vtk-probe", "vtk-resample-to-image"}) {
+      SCOPED_TRACE(variant + " on " + ds);
+      const RenderOutput one = run_variant(variant, scene, 1);
+      const Mismatch m = mismatch(ref, one.grid);
+      const double off = double(m.off_tie) / double(ref.voxels());
+      RecordProperty(variant + "_off_tie_mismatch_" + std::string(ds == kTets ? "tets" : "hexes"), std::to_string(off));
+      EXPECT_LE(off, kVtkMismatchMax) << m.off_tie << " of " << ref.voxels() << " voxels (ties: " << m.ties << ", differing there " << m.at_tie
+                                      << ")";
+      EXPECT_FALSE(one.code_path.empty());
+      // 1 thread: the cells are written in ID order, so each voxel holds the last (largest) cell VTK accepts there
+      ASSERT_EQ(one.grid.cell.size(), accepting.size());
+      for (std::size_t v = 0; v < accepting.size(); ++v)
+        ASSERT_EQ(one.grid.cell[v], accepting[v].empty() ? kOutsideCell : accepting[v].back()) << "voxel " << v;
+      if (ds == kTets) {  // where VTK differs, its tetrahedron holds the centre within VTK's band
+        std::size_t checked = 0;
+        for (int k = 0; k < ref.dims[2]; ++k)
+          for (int j = 0; j < ref.dims[1]; ++j)
+            for (int i = 0; i < ref.dims[0]; ++i) {
+              const std::size_t v = ref.index(i, j, k);
+              if (ref.cell[v] == one.grid.cell[v] || one.grid.cell[v] == kOutsideCell) continue;
+              const double l = min_barycentric(*fs.mesh, std::size_t(one.grid.cell[v]), ref.centre(i, j, k));
+              EXPECT_LT(l, 0) << "voxel " << v << ": the reference missed a containing cell";
+              EXPECT_GE(l, -kVtkTetraTolerance * (1 + 1e-6)) << "voxel " << v;
+              ++checked;
+            }
+        EXPECT_EQ(checked, m.off_tie + m.at_tie);
+        EXPECT_GT(ambiguous, 0u);  // the race below has voxels to act on
+      }
+      // 2 threads: a voxel two cells accept keeps whichever thread wrote last (measured 0 to 1
+      // voxel differing from the 1-thread grid, of the 56 ambiguous ones); every other voxel is as at 1 thread
+      const RenderOutput two = run_variant(variant, scene, 2);
+      EXPECT_EQ(two.counters.at("smp_threads"), 2);
+      ASSERT_EQ(two.grid.cell.size(), accepting.size());
+      std::size_t differing = 0;
+      for (std::size_t v = 0; v < accepting.size(); ++v) {
+        if (two.grid.cell[v] == one.grid.cell[v]) continue;
+        ++differing;
+        EXPECT_GT(accepting[v].size(), 1u) << "voxel " << v << " differs between 1 and 2 threads, but only one cell holds it";
+        EXPECT_TRUE(std::binary_search(accepting[v].begin(), accepting[v].end(), two.grid.cell[v])) << "voxel " << v;
+      }
+      EXPECT_LE(differing, ambiguous);
+      RecordProperty(variant + "_thread_differing_" + std::string(ds == kTets ? "tets" : "hexes"), std::to_string(differing));
     }
   }
 }

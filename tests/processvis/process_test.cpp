@@ -1,6 +1,7 @@
 // The process description and stream (process.cpp) and the procedural process
 // (procedural_process.h): parsing, the LOD tree's order, sample and hold, the scripted events at
 // their known times, and every bad input of the issue naming its file, line and field.
+#include "reference/processvis/anchoring.h"
 #include "reference/processvis/procedural_process.h"
 #include "tests/processvis/processvis_test_util.h"
 
