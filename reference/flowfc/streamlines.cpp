@@ -795,6 +795,12 @@ void half_against_analytic(const std::vector<Vec>& half, double sign, flow::Flow
     for (std::size_t k = first; k + 1 < path.size() && path_arc[k] <= arc[i] + window; ++k)
       best = std::min(best, point_segment(half[i], path[k], path[k + 1]));
     if (path.size() == 1) best = (half[i] - path[0]).norm();
+    // The analytic path ended before this arc length (it crawls into a critical point, or leaves
+    // the box where the line does not): the distance to the nearest point of the whole path.
+    if (!std::isfinite(best)) {
+      best = (half[i] - path.back()).norm();
+      for (std::size_t k = 0; k + 1 < path.size(); ++k) best = std::min(best, point_segment(half[i], path[k], path[k + 1]));
+    }
     sum += best;
     worst = std::max(worst, best);
     ++n;
