@@ -204,7 +204,7 @@ class VtkFlyingEdgesPeer : public Variant {
       std::sort(voxels.begin(), voxels.end());
       for (std::size_t v : voxels) {
         mark[v] = 0;
-        const double alpha = surface.gradient ? gradient_opacity(voxel_gradient(grid_, f, v).norm(), *surface.gradient) : surface.surface.alpha;
+        const double alpha = iso_voxel_alpha(surface, surface.gradient ? voxel_gradient(grid_, f, v).norm() : 0.0);
         mix_iso_voxel(mixed[v], float(alpha), surface.surface.colour.cast<float>());
         if (index[v] < 0) index[v] = float(s);
       }

@@ -337,8 +337,7 @@ IsoVoxels iso_voxels(const VoxelGrid& grid, const GridArray& values, const GridA
                      int threads) {
   IsoVoxels out;
   out.voxel = iso_voxel_indices(grid, values, surface.surface.value, threads);
-  const bool by_gradient = surface.gradient.has_value();
-  const bool needs_gradient = by_gradient || surface.colour_by_gradient;
+  const bool needs_gradient = surface.gradient.has_value() || surface.colour_by_gradient;
   out.alpha.resize(out.voxel.size());
   out.colour.resize(out.voxel.size());
   parallel_for(0, out.voxel.size(), threads, [&](std::size_t n) {
@@ -347,7 +346,7 @@ IsoVoxels iso_voxels(const VoxelGrid& grid, const GridArray& values, const GridA
     if (needs_gradient)
       magnitude = gradient ? Eigen::Vector3d(gradient->values[v * 3], gradient->values[v * 3 + 1], gradient->values[v * 3 + 2]).norm()
                            : voxel_gradient(grid, values, v).norm();
-    out.alpha[n] = float(by_gradient ? gradient_opacity(magnitude, *surface.gradient) : surface.surface.alpha);
+    out.alpha[n] = float(iso_voxel_alpha(surface, magnitude));
     out.colour[n] = (surface.colour_by_gradient ? gradient_colour(magnitude, surface.gradient->g_min, surface.gradient->g_max)
                                                 : surface.surface.colour)
                         .cast<float>();

@@ -167,6 +167,11 @@ struct IsoSurface {
   bool colour_by_gradient = false;
 };
 std::vector<IsoSurface> iso_surfaces(const std::vector<MappingSpec>& mappings, const VoxelGrid& grid);
+// An iso voxel's opacity on `surface`: gradient_opacity of |∇f| with a gradient window, else the
+// surface's own α (every iso voxel rule, fcv's and the VTK peer's, uses this one).
+inline double iso_voxel_alpha(const IsoSurface& surface, double gradient_magnitude) {
+  return surface.gradient ? gradient_opacity(gradient_magnitude, *surface.gradient) : surface.surface.alpha;
+}
 
 // The iso voxels of one iso-value (the rule at the top), in increasing voxel order.
 std::vector<std::size_t> iso_voxel_indices(const VoxelGrid& grid, const GridArray& values, double iso_value, int threads);
