@@ -14,7 +14,6 @@
 // grid as the reference does. Counters also give the voxel and line counts.
 #include "accelerated/flowfc/redirection_table.h"
 #include "accelerated/twolevel/voxel_objects_shear_warp.h"
-#include "core/error.h"
 #include "reference/flowfc/flowfc_scene.h"
 #include "reference/flowfc/line_raster.h"
 #include "reference/flowfc/mapping_compose.h"
@@ -41,7 +40,6 @@ class TableShearWarp : public Variant {
     flow_ = load_flow_scene(scene);
     mappings_ = parse_mappings(scene.fields(), flow_);
     isosurface_ = flow_.mode == "isosurface";
-    if (mappings_.empty()) fail_input(flow_.file + ": mappings", "the " + flow_.mode + " mode needs at least one mapping");
     render_ = parse_render_settings(scene.fields());
     arrays_ = mapping_arrays(mappings_);
     if (!isosurface_)

@@ -160,9 +160,7 @@ class VtkFlyingEdgesPeer : public Variant {
       grid_.cell = std::move(table.cells);
     }
     lookup_mapping_arrays(flow_, mapping_arrays(mappings_), false, grid_, threads_);
-    surfaces_ = iso_surfaces(mappings_, grid_);
-    if (surfaces_.empty())
-      fail_input(flow_.file + ": mappings", "the isosurface mode needs an \"iso\", \"triplet\" or \"quintuplet\" mapping");
+    surfaces_ = iso_surfaces(mappings_, grid_);  // at least one: parse_mappings checks the mode's needs
     for (const IsoSurface& s : surfaces_) {
       if (images_.count(s.attribute)) continue;
       const GridArray* a = grid_.find(s.attribute);

@@ -5,7 +5,6 @@
 // set) mixed per voxel. Output: the grid with its cell per voxel and two arrays, "iso_alpha" (the
 // mixed opacity, 0 where no surface) and "iso_surface" (the lowest surface index present, -1
 // none; the index into iso_surfaces()). `fcv render --out x.vti` writes it.
-#include "core/error.h"
 #include "reference/flowfc/flowfc_scene.h"
 #include "reference/flowfc/mappings.h"
 #include "reference/flowfc/reference_modes.h"
@@ -23,9 +22,6 @@ class IsosurfaceReference : public Variant {
     threads_ = settings.threads;
     flow_ = load_flow_scene(scene);
     mappings_ = parse_mappings(scene.fields(), flow_);
-    bool any = false;
-    for (const MappingSpec& m : mappings_) any |= m.type == MappingType::Iso || m.type == MappingType::Triplet || m.type == MappingType::Quintuplet;
-    if (!any) fail_input(flow_.file + ": mappings", "the isosurface mode needs an \"iso\", \"triplet\" or \"quintuplet\" mapping");
     geometry_ = grid_over(*flow_.mesh, flow_.longest_side, flow_.file);
     locator_ = std::make_unique<ReferenceLocator>(*flow_.mesh, flow_.file + ": dataset");
   }

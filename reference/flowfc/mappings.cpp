@@ -206,13 +206,20 @@ std::vector<StackedSurface> stack_surfaces(int count, StackMode mode, StackSpaci
 
 std::vector<MappingSpec> parse_mappings(const JsonFields& scene, const FlowScene& flow) {
   std::vector<MappingSpec> out;
-  if (!scene.has("mappings")) return out;
   int streamlines = 0;
-  for (const JsonFields& m : scene.array("mappings")) {
-    out.push_back(parse_one(m, flow));
-    if (out.back().type == MappingType::Streamlines && ++streamlines > 1)
-      m.fail("type", "one \"streamlines\" mapping at most (the lines of the scene's \"streamlines\" field)");
-  }
+  if (scene.has("mappings"))
+    for (const JsonFields& m : scene.array("mappings")) {
+      out.push_back(parse_one(m, flow));
+      if (out.back().type == MappingType::Streamlines && ++streamlines > 1)
+        m.fail("type", "one \"streamlines\" mapping at most (the lines of the scene's \"streamlines\" field)");
+    }
+  // What the mode draws: "render" at least one mapping, "isosurface" an iso or a stack.
+  const auto is_surface = [](const MappingSpec& m) {
+    return m.type == MappingType::Iso || m.type == MappingType::Triplet || m.type == MappingType::Quintuplet;
+  };
+  if (flow.mode == "render" && out.empty()) fail_input(flow.file + ": mappings", "the render mode needs at least one mapping");
+  if (flow.mode == "isosurface" && std::none_of(out.begin(), out.end(), is_surface))
+    fail_input(flow.file + ": mappings", "the isosurface mode needs an \"iso\", \"triplet\" or \"quintuplet\" mapping");
   return out;
 }
 

@@ -128,7 +128,7 @@ struct MappingSpec {
 // Parses the scene's "mappings" (absent: none). Throws InputError naming the scene file and the
 // field ("scene.json: mappings[1].difference: expected a number > 0, got 0"): an unknown type or
 // attribute, v_diff <= 0, opacities outside [0, 1], g_max <= g_min, a brush name that does not
-// exist.
+// exist, no mapping in mode "render", no iso, triplet or quintuplet in mode "isosurface".
 std::vector<MappingSpec> parse_mappings(const JsonFields& scene, const FlowScene& flow);
 // The grid array a DOI-volume mapping reads: "doi" or "doi:BRUSH".
 std::string doi_array_name(const MappingSpec& m);

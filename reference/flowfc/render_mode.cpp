@@ -7,7 +7,6 @@
 // adaptive RK45 (streamlines.h, when a "streamlines" mapping asks for them) rasterized with the
 // exact coverage (line_raster.h), the composition, and the ray caster. Output: the image;
 // counters: the composition's voxel counts, lines, samples.
-#include "core/error.h"
 #include "reference/flowfc/flowfc_scene.h"
 #include "reference/flowfc/line_raster.h"
 #include "reference/flowfc/mapping_compose.h"
@@ -29,7 +28,6 @@ class RenderReference : public Variant {
     threads_ = settings.threads;
     flow_ = load_flow_scene(scene);
     mappings_ = parse_mappings(scene.fields(), flow_);
-    if (mappings_.empty()) fail_input(flow_.file + ": mappings", "the render mode needs at least one mapping");
     render_ = parse_render_settings(scene.fields());
     arrays_ = mapping_arrays(mappings_);
     for (const MappingSpec& m : mappings_)
