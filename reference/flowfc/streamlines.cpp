@@ -565,26 +565,33 @@ const char* end_counter(End e) {
   return "ends_none";
 }
 
+// The velocity sampler of a scene's lookup, with what it locates with built here when the caller
+// passes none: the exact locator (Exact) or the cells of every point (Table).
+struct SceneSampler {
+  std::unique_ptr<ReferenceLocator> own_locator;
+  PointCells own_links;
+  CellVelocity field;
+  VelocitySampler sampler;
+  SceneSampler(const FlowScene& scene, const VoxelGrid& grid, const StreamlineSettings& s, VelocityLookup lookup,
+               const ReferenceLocator* locator, const PointCells* links)
+      : own_locator(lookup == VelocityLookup::Exact && !locator
+                        ? std::make_unique<ReferenceLocator>(*scene.mesh, scene.file + ": dataset")
+                        : nullptr),
+        own_links(lookup == VelocityLookup::Table && !links ? point_cells(*scene.mesh) : PointCells{}),
+        field(*scene.mesh, velocity_attribute(scene, s), s.velocity_at_points),
+        sampler(*scene.mesh, field, grid, lookup, own_locator ? own_locator.get() : locator, links ? links : &own_links) {}
+};
+
 }  // namespace streamlines_detail
 
 std::optional<std::array<double, 3>> velocity_at(const FlowScene& scene, const VoxelGrid& grid, const StreamlineSettings& s,
                                                  VelocityLookup lookup, const std::array<double, 3>& p, const ReferenceLocator* locator) {
   using namespace streamlines_detail;
-  const Mesh& mesh = *scene.mesh;
-  const Attribute* va = &velocity_attribute(scene, s);
-  std::unique_ptr<ReferenceLocator> own;
-  if (lookup == VelocityLookup::Exact && !locator) {
-    own = std::make_unique<ReferenceLocator>(mesh, scene.file + ": dataset");
-    locator = own.get();
-  }
-  PointCells own_links;
-  if (lookup == VelocityLookup::Table) own_links = point_cells(mesh);
-  const CellVelocity field(mesh, *va, s.velocity_at_points);
-  const VelocitySampler sampler(mesh, field, grid, lookup, locator, &own_links);
+  const SceneSampler scene_sampler(scene, grid, s, lookup, locator, nullptr);
   Vec v;
   std::int32_t hint = kOutsideCell;
   SampleCounts n;
-  if (!sampler.sample(to_vec(p), v, hint, n)) return std::nullopt;
+  if (!scene_sampler.sampler.sample(to_vec(p), v, hint, n)) return std::nullopt;
   return to_array(v);
 }
 
@@ -593,19 +600,8 @@ StreamlineResult compute_streamlines(const FlowScene& scene, const VoxelGrid& gr
                                      const PointCells* links) {
   using namespace streamlines_detail;
   const Mesh& mesh = *scene.mesh;
-  const Attribute* va = &velocity_attribute(scene, s);
-  std::unique_ptr<ReferenceLocator> own_locator;
-  if (lookup == VelocityLookup::Exact && !locator) {
-    own_locator = std::make_unique<ReferenceLocator>(mesh, scene.file + ": dataset");
-    locator = own_locator.get();
-  }
-  PointCells own_links;
-  if (lookup == VelocityLookup::Table && !links) {
-    own_links = point_cells(mesh);
-    links = &own_links;
-  }
-  const CellVelocity field(mesh, *va, s.velocity_at_points);
-  const VelocitySampler sampler(mesh, field, grid, lookup, locator, links ? links : &own_links);
+  const SceneSampler scene_sampler(scene, grid, s, lookup, locator, links);
+  const VelocitySampler& sampler = scene_sampler.sampler;
   const GridArray* doi = grid.find("doi");
   const auto bounds = mesh.bounds();
   const double voxel = std::min({grid.spacing[0], grid.spacing[1], grid.spacing[2]});
