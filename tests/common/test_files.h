@@ -3,10 +3,13 @@
 #pragma once
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fcv::testing_files {
 
@@ -30,6 +33,18 @@ inline std::string slurp(const std::filesystem::path& path) {
 inline void write_file(const std::filesystem::path& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary);
   out << bytes;
+}
+
+// The committed regression inputs of a fuzz target (fuzz/corpus/<target>/reg-*, fuzz/README.md),
+// sorted by name; none when the target has no corpus folder.
+inline std::vector<std::filesystem::path> fuzz_regression_inputs(const std::string& target) {
+  const std::filesystem::path dir = std::filesystem::path(FCV_SOURCE_ROOT) / "fuzz" / "corpus" / target;
+  std::vector<std::filesystem::path> out;
+  if (!std::filesystem::is_directory(dir)) return out;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().filename().string().rfind("reg-", 0) == 0) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace fcv::testing_files

@@ -117,16 +117,13 @@ TEST(FuzzRegressions, OverlongNamesAreInputErrors) {
 // vtk_xml/reg-length-error: a compressed header claiming 2^56 blocks, VTK's std::vector threw
 // std::length_error through Update(); now an InputError).
 TEST(FuzzRegressions, CorpusRegressionInputsKeepTheContract) {
-  const fs::path corpus = fs::path(FCV_SOURCE_ROOT) / "fuzz" / "corpus";
   const fs::path dir = fresh_test_dir("datasets");
   const std::string split = "\n--fcv-fuzz-next-file--\n";
   int inputs = 0;
   for (const char* target : {"nrrd", "nrrd_detached", "metaimage", "vtk_legacy", "vtk_xml", "plot3d", "csv"}) {
-    if (!fs::is_directory(corpus / target)) continue;
-    for (const auto& e : fs::directory_iterator(corpus / target)) {
-      if (e.path().filename().string().rfind("reg-", 0) != 0) continue;
-      SCOPED_TRACE(e.path().string());
-      const std::string bytes = testing_files::slurp(e.path());
+    for (const fs::path& input : testing_files::fuzz_regression_inputs(target)) {
+      SCOPED_TRACE(input.string());
+      const std::string bytes = testing_files::slurp(input);
       const auto p = bytes.find(split);
       const std::string first = bytes.substr(0, p), second = p == std::string::npos ? "" : bytes.substr(p + split.size());
       const std::string t = target;

@@ -63,17 +63,15 @@ TEST(ProcessvisFuzzRegressions, RegressionInputsAreObjectsOrInputErrors) {
       processvis::read_process_description(fs::path(FCV_SOURCE_ROOT) / "scenes" / "processvis" / "plant_process.json");
   int inputs = 0;
   for (const char* target : {"process_description", "process_stream"}) {
-    if (!fs::is_directory(kCorpus / target)) continue;
-    for (const auto& e : fs::directory_iterator(kCorpus / target)) {
-      if (e.path().filename().string().rfind("reg-", 0) != 0) continue;
+    for (const fs::path& input : testing_files::fuzz_regression_inputs(target)) {
       ++inputs;
-      write_file(dir / "in", slurp(e.path()));
+      write_file(dir / "in", slurp(input));
       try {
         if (std::string(target) == "process_description") (void)processvis::read_process_description(dir / "in");
         else (void)processvis::read_process_stream(dir / "in", plant);
       } catch (const InputError&) {
       } catch (const std::exception& x) {
-        ADD_FAILURE() << e.path() << ": not an InputError: " << x.what();
+        ADD_FAILURE() << input << ": not an InputError: " << x.what();
       }
     }
   }

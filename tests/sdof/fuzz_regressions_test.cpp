@@ -51,11 +51,9 @@ TEST(SdofFuzzRegressions, RegressionInputsAreObjectsOrInputErrors) {
   const fs::path dir = fresh_test_dir("sdof");
   int inputs = 0;
   for (const char* target : {"fen", "listing", "geojson"}) {
-    if (!fs::is_directory(kCorpus / target)) continue;
-    for (const auto& e : fs::directory_iterator(kCorpus / target)) {
-      if (e.path().filename().string().rfind("reg-", 0) != 0) continue;
+    for (const fs::path& input : testing_files::fuzz_regression_inputs(target)) {
       ++inputs;
-      const std::string bytes = slurp(e.path());
+      const std::string bytes = slurp(input);
       try {
         if (std::string(target) == "fen") {
           (void)sdof::chess::parse_fen(bytes, "in.fen");
@@ -68,7 +66,7 @@ TEST(SdofFuzzRegressions, RegressionInputsAreObjectsOrInputErrors) {
         }
       } catch (const InputError&) {
       } catch (const std::exception& x) {
-        ADD_FAILURE() << e.path() << ": not an InputError: " << x.what();
+        ADD_FAILURE() << input << ": not an InputError: " << x.what();
       }
     }
   }
