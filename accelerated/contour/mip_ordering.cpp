@@ -147,7 +147,7 @@ Image MipOrderedRenderer::render(const Camera& camera, int threads, std::map<std
       for (int i = 0; i < 4; ++i) rgba[p * 4 + std::size_t(i)] = float(c[i]);
     }
   });
-  Image image = warp_base_plane(f, camera, rgba.data(), 4, threads);
+  Image image = warp_base_plane_by_rows(f, camera, rgba.data(), 4, threads);
   if (counters) {
     std::size_t total = 0, groups_skipped = 0;
     for (std::size_t c = 0; c < chunks; ++c) total += processed[c], groups_skipped += skipped_groups[c];

@@ -1,5 +1,6 @@
 #include "accelerated/twolevel/shear_warp.h"
 
+#include "accelerated/twolevel/projection_kernels.h"
 #include "core/error.h"
 #include "core/parallel.h"
 #include "core/sampling.h"
@@ -10,39 +11,6 @@
 #include <limits>
 
 namespace fcv::shearwarp {
-
-namespace {
-
-// The projection of one style's voxels, chosen per style (the local mode, and the contour
-// compositing); `Hidden` keeps an invisible style's place in the segment order only.
-// `VoxelColours` is DVR of the caller's pre-classified voxels (ObjectStyle::voxel_colours).
-enum Kernel { kHidden, kDvr, kMip, kLmip, kSurface, kXray, kContourMip, kContourLmip, kContourBlend, kVoxelColours };
-
-Kernel kernel_of(const ObjectStyle& s) {
-  if (!s.visible) return kHidden;
-  if (s.voxel_colours) return kVoxelColours;
-  switch (s.mode) {
-    case LocalMode::Dvr: return kDvr;
-    case LocalMode::Mip: return kMip;
-    case LocalMode::Lmip: return kLmip;
-    case LocalMode::Surface: return kSurface;
-    case LocalMode::Xray: return kXray;
-    case LocalMode::Contour:
-      switch (s.contour.compositing) {
-        case ContourCompositing::Mip:
-        case ContourCompositing::MipDepthCue: return kContourMip;
-        case ContourCompositing::Lmip: return kContourLmip;
-        case ContourCompositing::Blend: return kContourBlend;
-      }
-  }
-  return kHidden;
-}
-
-constexpr int kCorrectionSteps = 4096;
-constexpr float kMinusInfinity = -std::numeric_limits<float>::infinity();
-
-
-}  // namespace
 
 // ---- the factorization ------------------------------------------------------------------
 
@@ -181,101 +149,29 @@ struct ShearWarpRenderer::Frame {
 ShearWarpRenderer::ShearWarpRenderer(const BoundScene& scene, const VoxelLists& lists, ShearWarpOptions options)
     : scene_(&scene), lists_(&lists), options_(options) {
   view_weights_.resize(scene.scene.styles.size());
-  for (const auto& s : scene.scene.styles) kernel_of_style_.push_back(kernel_of(s));
+  for (const auto& s : scene.scene.styles) kernel_of_style_.push_back(kernels::kernel_of(s));
 }
 
 void ShearWarpRenderer::start(LocalPixel& local, int style, int kernel) const {
   local.style = style;
-  for (float& x : local.state) x = 0;
-  switch (kernel) {
-    case kMip: local.state[0] = kMinusInfinity; break;
-    case kLmip: local.state[0] = local.state[3] = kMinusInfinity; break;
-    default: break;
-  }
+  kernels::start_state(local.state, kernel);
 }
 
 // The local representative into the global buffer (thesis §2.4: "flush"), by the reference's
-// per-mode math and global modes.
+// per-mode math and global modes (projection_kernels.h).
 void ShearWarpRenderer::flush(const Frame& frame, std::size_t pixel) {
   LocalPixel& local = local_[pixel];
   if (local.style < 0) return;
   const int kernel = kernel_of_style_[std::size_t(local.style)];
-  if (kernel != kHidden) {
-    const ObjectStyle& style = scene_->scene.styles[std::size_t(local.style)];
-    const float* s = local.state;
-    Representative r;
-    r.style = local.style;
-    r.label = style.label;
-    switch (kernel) {
-      case kDvr:
-      case kVoxelColours: {
-        const Rgba sum(s[0], s[1], s[2], s[3]);
-        r.value = sum[3];
-        r.rgba = sum * style.opacity;
-        break;
-      }
-      case kMip: r.value = s[0]; r.rgba = mip_representative(style, s[0], s[1]); break;
-      case kLmip: {
-        const bool found = s[2] > 0;
-        r.value = found ? s[0] : s[3];
-        r.rgba = mip_representative(style, r.value, found ? s[1] : s[4]);
-        break;
-      }
-      case kSurface:
-        r.value = *style.iso;
-        if (s[0] > 0) {
-          r.normal = lists_->code().directions()[std::size_t(s[1])];
-          r.rgba = surface_representative(style, r.normal, frame.view, scene_->scene.material, s[2]);
-        }
-        break;
-      case kXray: r.value = s[0]; r.rgba = xray_representative(style, s[0]); break;
-      case kContourMip: r.value = s[0]; r.rgba = contour_representative(style, s[0], s[1]); break;
-      case kContourLmip: {
-        r.value = s[2] > 0 ? s[0] : s[3];
-        r.rgba = contour_representative(style, r.value, s[1]);
-        break;
-      }
-      case kContourBlend:
-        r.value = s[3];
-        r.rgba = contour_blend_representative(style, Rgba(s[0], s[1], s[2], s[3]), s[4]);
-        break;
-    }
-    r.intensity = global_mip_key(style.mode, r.value, r.rgba, scene_->summary.range);
+  if (kernel != kernels::kHidden) {
+    const Representative r =
+        kernels::representative_of(*scene_, lists_->code(), frame.view, local.style, kernel, local.state);
     GlobalPixel& g = global_[pixel];
-    if (scene_->scene.global == GlobalMode::Dvr) {
-      FrontToBack over;
-      over.sum = Rgba(g.rgba[0], g.rgba[1], g.rgba[2], g.rgba[3]);
-      if (!over.saturated()) over.add(r.rgba);
-      for (int i = 0; i < 4; ++i) g.rgba[i] = float(over.sum[i]);
-      if (frame.terminate && g.rgba[3] >= frame.termination) mark_opaque(pixel);
-    } else if (r.intensity > g.best) {
-      g.best = float(r.intensity);
-      for (int i = 0; i < 4; ++i) g.rgba[i] = float(r.rgba[i]);
-    }
+    const float opacity = kernels::combine_global(scene_->scene.global, r, g.rgba, g.best);
+    if (frame.terminate && opacity >= frame.termination) opaque_.mark(pixel);
     if (options_.record_order) order_[pixel].push_back(local.style);
   }
   local.style = -1;
-}
-
-void ShearWarpRenderer::mark_opaque(std::size_t pixel) {
-  if (opaque_[pixel]) return;
-  opaque_[pixel] = 1;
-  if (open_link_.empty()) return;
-  const std::size_t width = std::size_t(factorization_.width);
-  const std::size_t link = pixel + pixel / width;  // rows of width + 1 links
-  open_link_[link] = std::uint32_t(link + 1);
-}
-
-int ShearWarpRenderer::next_open(int row, int column) {
-  const std::size_t stride = std::size_t(factorization_.width) + 1;
-  const std::uint32_t first = std::uint32_t(std::size_t(row) * stride);
-  std::uint32_t at = first + std::uint32_t(column);
-  while (open_link_[at] != at) {  // path halving: every link walked skips one more pixel
-    const std::uint32_t next = open_link_[at];
-    open_link_[at] = open_link_[next];
-    at = next;
-  }
-  return int(at - first);
 }
 
 // The voxels of one style run of one entry whose base-plane row lies in [row_begin, row_end).
@@ -288,54 +184,55 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
   const ListVoxel* voxels = lists_->list(f.frame.axis).voxels.data();
   const std::uint32_t* keys = lists_->list(f.frame.axis).keys.data();
   const int width = f.width;
-  auto base_row = [&](int row) {
-    if constexpr (Perspective) return round_to_pixel(slice.scale * row + slice.row_offset);
-    else return row + slice.row_shift;
-  };
-  auto base_column = [&](int column) {
-    if constexpr (Perspective) return round_to_pixel(slice.scale * column + slice.column_offset);
-    else return column + slice.column_shift;
-  };
+  auto base_row_of = [&](int row) { return base_row(slice, Perspective, row); };
+  auto base_column_of = [&](int column) { return base_column(slice, Perspective, column); };
   // Voxels are sorted by row inside a run: the band's voxels are one contiguous range.
   const ListVoxel* first = voxels + run.begin;
   const ListVoxel* last = voxels + run.end;
-  first = std::partition_point(first, last, [&](const ListVoxel& v) { return base_row(v.row) < row_begin; });
-  last = std::partition_point(first, last, [&](const ListVoxel& v) { return base_row(v.row) < row_end; });
+  first = std::partition_point(first, last, [&](const ListVoxel& v) { return base_row_of(v.row) < row_begin; });
+  last = std::partition_point(first, last, [&](const ListVoxel& v) { return base_row_of(v.row) < row_end; });
 
   const ObjectStyle& style = scene_->scene.styles[std::size_t(run.style)];
   const int style_id = run.style;
   const int depth = entry.depth;
   const bool ascending = f.ascending;
-  const float* shade_factor = shading_.factor.data();
-  const float* shade_highlight = shading_.highlight.data();
   // The field exists between the outermost voxel centres (the reference integrates over
   // [0, dims - 1]): the front and back slices stand for half a slice step each, the others for
   // a whole one (the convention of warp_base_plane, across the slices).
   const bool end_slice = depth == 0 || depth == int(f.slices.size()) - 1;
-  const float* correction = opacity_correction_.data() + (end_slice ? kCorrectionSteps + 2 : 0);
-  const float* view_weight = view_weights_[std::size_t(style_id)].weight.data();
-  const Eigen::Vector3d* directions = lists_->code().directions().data();
+  kernels::RunConstants c;
+  c.style = &style;
+  c.shade_factor = shading_.factor.data();
+  c.shade_highlight = shading_.highlight.data();
+  c.correction = opacity_correction_.data() + (end_slice ? kernels::kCorrectionSteps + 2 : 0);
+  c.view_weight = view_weights_[std::size_t(style_id)].weight.data();
+  c.directions = lists_->code().directions().data();
+  c.depth = &frame.depth;
+  c.material = &scene_->scene.material;
+  c.view = frame.view;
+  c.depth_index = depth;
+  c.terminate = frame.terminate;
+  c.termination = frame.termination;
+  c.object_opacity = float(style.opacity);
+  c.iso = style.iso ? float(*style.iso) : 0.0f;
+  c.step_world = float(end_slice ? 0.5 * frame.step_world : frame.step_world);
+  c.length_voxels = end_slice ? 0.5 * frame.length_voxels : frame.length_voxels;
+  c.lmip_threshold = K == kernels::kLmip ? float(*style.lmip_threshold) : float(style.contour.lmip_threshold);
+  c.depth_cue = style.contour.compositing == ContourCompositing::MipDepthCue;
   const bool terminate = frame.terminate;
-  const float termination = frame.termination;
-  const float object_opacity = float(style.opacity);
-  const float iso = style.iso ? float(*style.iso) : 0.0f;
-  const float step_world = float(end_slice ? 0.5 * frame.step_world : frame.step_world);
-  const double length_voxels = end_slice ? 0.5 * frame.length_voxels : frame.length_voxels;
-  const float lmip_threshold = K == kLmip ? float(*style.lmip_threshold) : float(style.contour.lmip_threshold);
-  const bool depth_cue = style.contour.compositing == ContourCompositing::MipDepthCue;
-  const bool skip_runs = terminate && !open_link_.empty();
+  const bool skip_runs = terminate && opaque_.linked();
   std::size_t processed = 0;
   visited += std::size_t(last - first);
 
   for (const ListVoxel* v = first; v != last; ++v) {
-    const std::size_t pixel = std::size_t(base_row(v->row)) * std::size_t(width) + std::size_t(base_column(v->column));
-    if (terminate && opaque_[pixel]) {
+    const std::size_t pixel = std::size_t(base_row_of(v->row)) * std::size_t(width) + std::size_t(base_column_of(v->column));
+    if (terminate && opaque_.opaque(pixel)) {
       if (skip_runs) {
         // Every voxel of this row up to the next open pixel falls on an opaque one: jump past
         // them (the voxels of a row are sorted by column, base columns grow with the column).
-        const int open = next_open(base_row(v->row), base_column(v->column));
+        const int open = opaque_.next_open(base_row_of(v->row), base_column_of(v->column));
         const std::uint32_t row = v->row;
-        auto behind = [&](std::uint32_t key) { return (key >> 16) == row && base_column(int(key & 0xffff)) < open; };
+        auto behind = [&](std::uint32_t key) { return (key >> 16) == row && base_column_of(int(key & 0xffff)) < open; };
         // Exponential search, in the keys, for the first voxel not behind: k[0, lo) are behind.
         const std::uint32_t* k = keys + (v - voxels);
         const std::size_t n = std::size_t(last - v);
@@ -352,14 +249,9 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
     if (local.style == style_id) {
       const int gap = ascending ? depth - local.last_depth : local.last_depth - depth;
       if (Perspective && gap == 0) continue;  // a slice shrunk onto this pixel: its first voxel stands for it
-      if (gap > 1) {
-        const int run_length = ascending ? v->run_before : v->run_after;
-        if (run_length < gap - 1) {  // the ray left the object in between: a new crossing
-          flush(frame, pixel);
-          start(local, style_id, K);
-        } else if constexpr (K == kContourLmip) {  // left-out voxels in between have I = 0
-          if (local.state[2] == 1) local.state[2] = 2;
-        }
+      if (gap > 1 && kernels::new_crossing<K>(local.state, gap, ascending ? v->run_before : v->run_after)) {
+        flush(frame, pixel);  // the ray left the object in between: a new crossing
+        start(local, style_id, K);
       }
     } else {
       flush(frame, pixel);
@@ -367,71 +259,8 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
     }
     local.last_depth = depth;
     ++processed;
-    float* s = local.state;
-
-    if constexpr (K == kDvr || K == kVoxelColours) {
-      // dvr_sample with the tables: opacity corrected for the slice step, Phong colour =
-      // colour * factor + highlight (voxel colours: the colour as it is, voxel_colour_sample);
-      // composited front to back (FrontToBack::add).
-      const float alpha_in = std::min(v->sample[3], 1.0f) * float(kCorrectionSteps);
-      const int i = int(alpha_in);
-      const float alpha = correction[i] + (alpha_in - float(i)) * (correction[i + 1] - correction[i]);
-      if (alpha <= 0) continue;
-      const float w = (1.0f - s[3]) * alpha;
-      if constexpr (K == kDvr) {
-        const float k = shade_factor[v->normal], h = shade_highlight[v->normal];
-        s[0] += w * (v->sample[0] * k + h);
-        s[1] += w * (v->sample[1] * k + h);
-        s[2] += w * (v->sample[2] * k + h);
-      } else {
-        s[0] += w * v->sample[0];
-        s[1] += w * v->sample[1];
-        s[2] += w * v->sample[2];
-      }
-      s[3] += w;
-      if (terminate && s[3] * object_opacity >= termination) mark_opaque(pixel);
-    } else if constexpr (K == kMip) {
-      if (v->value > s[0]) s[0] = v->value, s[1] = v->sample[0];
-    } else if constexpr (K == kLmip) {
-      // LMIP (thesis §3.2, Fig. 3.3): the first value at or above the threshold, then uphill to
-      // the first local maximum; the maximum (s[3], s[4]) where none reaches the threshold.
-      const float x = v->value;
-      if (x > s[3]) s[3] = x, s[4] = v->sample[0];
-      if (s[2] == 0 && x >= lmip_threshold) s[2] = 1, s[0] = x, s[1] = v->sample[0];
-      else if (s[2] == 1) {
-        if (x >= s[0]) s[0] = x, s[1] = v->sample[0];
-        else s[2] = 2;
-      }
-    } else if constexpr (K == kSurface) {
-      if (s[0] == 0 && v->value >= iso) s[0] = 1, s[1] = float(v->normal), s[2] = v->sample[0];
-    } else if constexpr (K == kXray) {
-      s[0] += v->value * step_world;
-    } else if constexpr (K == kContourMip || K == kContourLmip) {
-      // Eq. (3.2): I = g(|grad|) * s(P, V), times the modulation (and the depth cue).
-      float intensity = v->sample[0] * view_weight[v->normal] * v->sample[1];
-      if (K == kContourMip && depth_cue)
-        intensity *= float(depth_cue_weight(style.contour.depth_cue, frame.depth.at(depth, v->column, v->row)));
-      s[1] = std::max(s[1], v->sample[2]);
-      if constexpr (K == kContourMip) {
-        if (intensity > s[0]) s[0] = intensity;
-      } else {
-        if (intensity > s[3]) s[3] = intensity;
-        if (s[2] == 0 && intensity >= lmip_threshold) s[2] = 1, s[0] = intensity;
-        else if (s[2] == 1) {
-          if (intensity >= s[0]) s[0] = intensity;
-          else s[2] = 2;
-        }
-      }
-    } else if constexpr (K == kContourBlend) {
-      if (s[3] < 1.0f - 1e-7f) {
-        const Rgba c = contour_blend_sample(style.contour, style.colour, v->sample[0], view_weight[v->normal],
-                                            v->sample[1], length_voxels, directions[v->normal],
-                                            frame.view, scene_->scene.material);
-        const float w = 1.0f - s[3];
-        for (int i = 0; i < 4; ++i) s[i] += w * float(c[i]);
-      }
-      s[4] = std::max(s[4], v->sample[2]);
-    }
+    if (kernels::accumulate<K>(local.state, c, v->value, v->normal, v->sample.data(), v->column, v->row))
+      opaque_.mark(pixel);
   }
   return processed;
 }
@@ -454,16 +283,16 @@ void ShearWarpRenderer::project_band(const Frame& frame, int row_begin, int row_
                                    : project_run<decltype(tag), false>(frame, entry, run, row_begin, row_end, visited);
       };
       switch (kernel_of_style_[std::size_t(run.style)]) {
-        case kHidden: go(KernelTag<kHidden>{}); break;
-        case kDvr: go(KernelTag<kDvr>{}); break;
-        case kMip: go(KernelTag<kMip>{}); break;
-        case kLmip: go(KernelTag<kLmip>{}); break;
-        case kSurface: go(KernelTag<kSurface>{}); break;
-        case kXray: go(KernelTag<kXray>{}); break;
-        case kContourMip: go(KernelTag<kContourMip>{}); break;
-        case kContourLmip: go(KernelTag<kContourLmip>{}); break;
-        case kContourBlend: go(KernelTag<kContourBlend>{}); break;
-        case kVoxelColours: go(KernelTag<kVoxelColours>{}); break;
+        case kernels::kHidden: go(KernelTag<kernels::kHidden>{}); break;
+        case kernels::kDvr: go(KernelTag<kernels::kDvr>{}); break;
+        case kernels::kMip: go(KernelTag<kernels::kMip>{}); break;
+        case kernels::kLmip: go(KernelTag<kernels::kLmip>{}); break;
+        case kernels::kSurface: go(KernelTag<kernels::kSurface>{}); break;
+        case kernels::kXray: go(KernelTag<kernels::kXray>{}); break;
+        case kernels::kContourMip: go(KernelTag<kernels::kContourMip>{}); break;
+        case kernels::kContourLmip: go(KernelTag<kernels::kContourLmip>{}); break;
+        case kernels::kContourBlend: go(KernelTag<kernels::kContourBlend>{}); break;
+        case kernels::kVoxelColours: go(KernelTag<kernels::kVoxelColours>{}); break;
       }
     }
   }
@@ -492,29 +321,14 @@ Image ShearWarpRenderer::render(const Camera& camera, int threads, std::map<std:
       view_weights_[s].update(frame.view, b.scene.styles[s].contour.exponent, lists_->code());
   if (opacity_correction_.empty() || correction_length_ != frame.length_voxels) {  // the step changes with the view
     correction_length_ = frame.length_voxels;
-    // Two tables: for a whole slice step, and for the half step of the front and back slices.
-    opacity_correction_.resize(2 * (kCorrectionSteps + 2));
-    for (int half = 0; half < 2; ++half) {
-      float* table = opacity_correction_.data() + half * (kCorrectionSteps + 2);
-      const double length = half ? 0.5 * frame.length_voxels : frame.length_voxels;
-      for (int i = 0; i <= kCorrectionSteps; ++i) {
-        const Eigen::Vector4f white(1, 1, 1, float(i) / kCorrectionSteps);
-        table[i] = float(dvr_sample(white, 1.0, length, Eigen::Vector3d::Zero(), frame.view, b.scene.material)[3]);
-      }
-      table[kCorrectionSteps + 1] = table[kCorrectionSteps];
-    }
+    opacity_correction_ = kernels::opacity_correction_tables(frame.length_voxels, frame.view, b.scene.material);
   }
   frame.depth = voxel_depth(f, b.grid(), frame.view, b.summary.bounding_radius);
 
   const std::size_t pixels = std::size_t(f.width) * std::size_t(f.height);
   local_.assign(pixels, LocalPixel{});
   global_.assign(pixels, GlobalPixel{});
-  opaque_.assign(frame.terminate ? pixels : 0, 0);
-  open_link_.clear();
-  if (frame.terminate && options_.skip_opaque_runs) {  // every pixel open: linked to itself
-    open_link_.resize(std::size_t(f.width + 1) * std::size_t(f.height));
-    for (std::size_t i = 0; i < open_link_.size(); ++i) open_link_[i] = std::uint32_t(i);
-  }
+  opaque_.reset(frame.terminate ? f.width : 0, frame.terminate ? f.height : 0, frame.terminate && options_.skip_opaque_runs);
   order_.assign(options_.record_order ? pixels : 0, {});
 
   // Bands of scanlines, each owned by one task: the image does not depend on the thread count.
@@ -541,19 +355,69 @@ Image ShearWarpRenderer::render(const Camera& camera, int threads, std::map<std:
 
 Image ShearWarpRenderer::warp(const Camera& camera, int threads) const {
   static_assert(sizeof(GlobalPixel) == 5 * sizeof(float));
-  return warp_base_plane(factorization_, camera, global_.empty() ? nullptr : global_[0].rgba, 5, threads);
+  return warp_base_plane_by_rows(factorization_, camera, global_.empty() ? nullptr : global_[0].rgba, 5, threads);
 }
+
+// ---- the warp -------------------------------------------------------------------------------
+
+namespace {
+
+// A base-plane image (RGBA at every `stride` floats, row by row) and its bilinear sample at a
+// base-plane position (texels outside it are transparent black).
+struct BasePlaneImage {
+  const float* rgba;
+  std::size_t stride;
+  int w, h;
+  std::size_t row_stride;
+  BasePlaneImage(const float* rgba_, std::size_t stride_, int width, int height)
+      : rgba(rgba_), stride(stride_), w(width), h(height), row_stride(std::size_t(width) * stride_) {}
+
+  float texel(int x, int y, int c) const {
+    if (x < 0 || y < 0 || x >= w || y >= h) return 0.0f;
+    return rgba[std::size_t(y) * row_stride + std::size_t(x) * stride + std::size_t(c)];
+  }
+  void sample(const Eigen::Vector2d& p, float* out) const {
+    const int x0 = int(std::floor(p.x())), y0 = int(std::floor(p.y()));
+    const float fx = float(p.x() - x0), fy = float(p.y() - y0);
+    if (x0 >= 0 && y0 >= 0 && x0 + 1 < w && y0 + 1 < h) {  // inside: no border tests
+      const float* t00 = rgba + std::size_t(y0) * row_stride + std::size_t(x0) * stride;
+      const float* t10 = t00 + stride;
+      const float* t01 = t00 + row_stride;
+      const float* t11 = t01 + stride;
+      for (int c = 0; c < 4; ++c) {
+        const float top = t00[c] + fx * (t10[c] - t00[c]);
+        const float bottom = t01[c] + fx * (t11[c] - t01[c]);
+        out[c] = top + fy * (bottom - top);
+      }
+      return;
+    }
+    for (int c = 0; c < 4; ++c) {
+      const float top = texel(x0, y0, c) + fx * (texel(x0 + 1, y0, c) - texel(x0, y0, c));
+      const float bottom = texel(x0, y0 + 1, c) + fx * (texel(x0 + 1, y0 + 1, c) - texel(x0, y0 + 1, c));
+      out[c] = top + fy * (bottom - top);
+    }
+  }
+};
+
+// The half-line of x where a + b x > 0 (strict) or >= 0, intersected into [lo, hi] (reals).
+void keep_where_positive(double a, double b, double& lo, double& hi) {
+  if (b == 0) {
+    if (!(a > 0)) lo = 1, hi = 0;  // nowhere (strictness at a == 0 is the fix-up's)
+    return;
+  }
+  const double root = -a / b;
+  if (b > 0) lo = std::max(lo, root);
+  else hi = std::min(hi, root);
+}
+
+}  // namespace
 
 // The warp (Lacroute & Levoy §3): every image pixel samples the base plane bilinearly at the
 // point its ray crosses the base plane; the scale to the image is part of it.
 Image warp_base_plane(const Factorization& f, const Camera& camera, const float* rgba, std::size_t stride, int threads) {
   Image image(camera.width(), camera.height());
   const int w = f.width, h = f.height;
-  auto texel = [&](int x, int y, int c) -> float {
-    if (x < 0 || y < 0 || x >= w || y >= h) return 0.0f;
-    return rgba[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * stride + std::size_t(c)];
-  };
-  const std::size_t row_stride = std::size_t(w) * stride;
+  const BasePlaneImage base(rgba, stride, w, h);
   parallel_for(0, std::size_t(camera.height()), threads, [&](std::size_t y) {
     // Parallel views: the base-plane position is affine along the image row.
     const Eigen::Vector2d start = f.base_position(0.5, double(y) + 0.5);
@@ -562,27 +426,78 @@ Image warp_base_plane(const Factorization& f, const Camera& camera, const float*
       const Eigen::Vector2d p = f.perspective ? f.base_position(x + 0.5, double(y) + 0.5) : Eigen::Vector2d(start + x * step);
       if (!(p.x() > -1 && p.y() > -1 && p.x() < w && p.y() < h)) continue;
       if (!f.ray_in_volume(x + 0.5, double(y) + 0.5)) continue;
-      const int x0 = int(std::floor(p.x())), y0 = int(std::floor(p.y()));
-      const float fx = float(p.x() - x0), fy = float(p.y() - y0);
-      float* out = image.at(x, int(y));
-      if (x0 >= 0 && y0 >= 0 && x0 + 1 < w && y0 + 1 < h) {  // inside: no border tests
-        const float* t00 = rgba + std::size_t(y0) * row_stride + std::size_t(x0) * stride;
-        const float* t10 = t00 + stride;
-        const float* t01 = t00 + row_stride;
-        const float* t11 = t01 + stride;
-        for (int c = 0; c < 4; ++c) {
-          const float top = t00[c] + fx * (t10[c] - t00[c]);
-          const float bottom = t01[c] + fx * (t11[c] - t01[c]);
-          out[c] = top + fy * (bottom - top);
-        }
+      base.sample(p, image.at(x, int(y)));
+    }
+  });
+  return image;
+}
+
+// warp_base_plane of a parallel view (shear_warp.h), the same image bit for bit, with the
+// per-pixel tests taken per row: the pixels of an image row whose base-plane position lies in
+// (-1, width) x (-1, height) and whose ray crosses the volume's box with a positive chord
+// (Factorization::ray_in_volume) form one interval of the row (each test is convex in the
+// pixel's position: the origin moves along a line, the direction is fixed), found from the
+// slab equations and settled at both ends by the exact tests; inside it every pixel is
+// resampled by warp_base_plane's expressions, without the tests.
+Image warp_base_plane_by_rows(const Factorization& f, const Camera& camera, const float* rgba, std::size_t stride,
+                              int threads) {
+  if (f.perspective) return warp_base_plane(f, camera, rgba, stride, threads);
+  Image image(camera.width(), camera.height());
+  const int w = f.width, h = f.height, image_width = camera.width();
+  const Eigen::Vector3d& d = f.view_index;
+  const BasePlaneImage base(rgba, stride, w, h);
+  parallel_for(0, std::size_t(camera.height()), threads, [&](std::size_t y) {
+    const double py = double(y) + 0.5;
+    const Eigen::Vector2d start = f.base_position(0.5, py);
+    const Eigen::Vector2d step = f.base_position(1.5, py) - start;
+    auto position = [&](int x) { return Eigen::Vector2d(start + x * step); };
+    auto drawn = [&](int x) {  // warp_base_plane's tests
+      const Eigen::Vector2d p = position(x);
+      return p.x() > -1 && p.y() > -1 && p.x() < w && p.y() < h && f.ray_in_volume(x + 0.5, py);
+    };
+    // The interval from the equations: base-plane bounds, and per pair of slabs a, b the exit
+    // of b after the entry of a and after the origin (t = (plane - origin) / d, affine in x).
+    double lo = 0, hi = image_width - 1;
+    keep_where_positive(start.x() + 1, step.x(), lo, hi);
+    keep_where_positive(w - start.x(), -step.x(), lo, hi);
+    keep_where_positive(start.y() + 1, step.y(), lo, hi);
+    keep_where_positive(h - start.y(), -step.y(), lo, hi);
+    const Eigen::Vector3d origin = f.warp_origin + 0.5 * f.warp_dx + py * f.warp_dy;  // of pixel x: origin + x * warp_dx
+    double enter_a[3], enter_b[3], exit_a[3], exit_b[3];  // entry/exit t = a + b x per axis
+    int slabs = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (std::abs(d[a]) < 1e-300) {  // parallel to the slab: the origin inside it
+        keep_where_positive(origin[a] - f.box_lo[a], f.warp_dx[a], lo, hi);
+        keep_where_positive(f.box_hi[a] - origin[a], -f.warp_dx[a], lo, hi);
         continue;
       }
-      for (int c = 0; c < 4; ++c) {
-        const float top = texel(x0, y0, c) + fx * (texel(x0 + 1, y0, c) - texel(x0, y0, c));
-        const float bottom = texel(x0, y0 + 1, c) + fx * (texel(x0 + 1, y0 + 1, c) - texel(x0, y0 + 1, c));
-        out[c] = top + fy * (bottom - top);
-      }
+      const double near = d[a] > 0 ? f.box_lo[a] : f.box_hi[a], far = d[a] > 0 ? f.box_hi[a] : f.box_lo[a];
+      enter_a[slabs] = (near - origin[a]) / d[a];
+      exit_a[slabs] = (far - origin[a]) / d[a];
+      enter_b[slabs] = exit_b[slabs] = -f.warp_dx[a] / d[a];
+      ++slabs;
     }
+    for (int b = 0; b < slabs; ++b) {
+      keep_where_positive(exit_a[b], exit_b[b], lo, hi);
+      for (int a = 0; a < slabs; ++a) keep_where_positive(exit_a[b] - enter_a[a], exit_b[b] - enter_b[a], lo, hi);
+    }
+    // The integer interval, settled by the exact tests (a one-pixel interval the equations miss
+    // by rounding is found next to their estimate).
+    int first = int(std::ceil(std::max(lo, 0.0))), last = int(std::floor(std::min(hi, double(image_width - 1))));
+    if (first > last) {
+      const double centre = std::clamp(0.5 * (lo + hi), 0.0, double(image_width - 1));
+      first = last = -1;
+      for (int x : {int(std::floor(centre)), int(std::ceil(centre))})
+        if (first < 0 && drawn(x)) first = last = x;
+      if (first < 0) return;
+    }
+    while (first <= last && !drawn(first)) ++first;
+    while (last >= first && !drawn(last)) --last;
+    if (first > last) return;
+    while (first > 0 && drawn(first - 1)) --first;
+    while (last + 1 < image_width && drawn(last + 1)) ++last;
+
+    for (int x = first; x <= last; ++x) base.sample(position(x), image.at(x, int(y)));
   });
   return image;
 }

@@ -28,6 +28,7 @@
 #include "core/image.h"
 
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -109,6 +110,58 @@ VoxelDepth voxel_depth(const Factorization& f, const Grid& grid, const Eigen::Ve
 // taking the bilinear ramp of the border base-plane pixels towards the empty ones outside, which
 // would widen the volume's silhouette by up to one voxel (measured: neghip at azimuth 89°).
 Image warp_base_plane(const Factorization& f, const Camera& camera, const float* rgba, std::size_t stride, int threads);
+// warp_base_plane, the same image bit for bit (tested on random views), with the pixels drawn
+// found per image row of a parallel view (one interval, from the slab equations, settled by
+// warp_base_plane's exact tests at its ends) instead of testing each pixel's ray; perspective
+// views are warped by warp_base_plane. The renderers' warp.
+Image warp_base_plane_by_rows(const Factorization& f, const Camera& camera, const float* rgba, std::size_t stride,
+                              int threads);
+
+namespace kernels {
+
+// Early ray termination's opaque base-plane pixels with links from every opaque pixel to the
+// next pixel of its row that may be open (Lacroute & Levoy §4.1, "opaque pixel links"), walked
+// with path halving. Rows of width + 1 links (the last: past the row's end, always open).
+// One of the per-mode projection steps of projection_kernels.h, declared here because the
+// renderers' classes hold it (projection_kernels.h includes this header).
+class OpaqueLinks {
+ public:
+  void reset(int width, int height, bool with_links) {
+    width_ = std::size_t(width);
+    opaque_.assign(std::size_t(width) * std::size_t(height), 0);
+    link_.clear();
+    if (!with_links) return;
+    link_.resize((width_ + 1) * std::size_t(height));
+    for (std::size_t i = 0; i < link_.size(); ++i) link_[i] = std::uint32_t(i);
+  }
+  bool linked() const { return !link_.empty(); }
+  bool opaque(std::size_t pixel) const { return opaque_[pixel] != 0; }
+  void mark(std::size_t pixel) {
+    if (opaque_[pixel]) return;
+    opaque_[pixel] = 1;
+    if (link_.empty()) return;
+    const std::size_t link = pixel + pixel / width_;
+    link_[link] = std::uint32_t(link + 1);
+  }
+  // The first column >= `column` of row `row` whose pixel is not opaque (the width when none).
+  int next_open(int row, int column) {
+    const std::uint32_t first = std::uint32_t(std::size_t(row) * (width_ + 1));
+    std::uint32_t at = first + std::uint32_t(column);
+    while (link_[at] != at) {  // path halving: every link walked skips one more pixel
+      const std::uint32_t next = link_[at];
+      link_[at] = link_[next];
+      at = next;
+    }
+    return int(at - first);
+  }
+
+ private:
+  std::size_t width_ = 0;
+  std::vector<unsigned char> opaque_;
+  std::vector<std::uint32_t> link_;
+};
+
+}  // namespace kernels
 
 struct ShearWarpOptions {
   // Early ray termination (beyond the paper): a base-plane pixel whose opacity reaches this is
@@ -156,11 +209,6 @@ class ShearWarpRenderer {
   template <class Kernel, bool Perspective>
   std::size_t project_run(const Frame& frame, const RenderListEntry& entry, const StyleRun& run, int row_begin,
                           int row_end, std::size_t& visited);
-  // Early ray termination: marks a base-plane pixel opaque (and links it to its right neighbour).
-  void mark_opaque(std::size_t pixel);
-  // The first column >= `column` of base-plane row `row` whose pixel is not opaque (the
-  // width when there is none), compressing the links walked.
-  int next_open(int row, int column);
   void flush(const Frame& frame, std::size_t pixel);
   void start(LocalPixel& local, int style, int kernel) const;
   Image warp(const Camera& camera, int threads) const;
@@ -176,8 +224,7 @@ class ShearWarpRenderer {
   Factorization factorization_;
   std::vector<LocalPixel> local_;
   std::vector<GlobalPixel> global_;
-  std::vector<unsigned char> opaque_;
-  std::vector<std::uint32_t> open_link_;  // per row, width + 1 entries: the next pixel that may be open
+  kernels::OpaqueLinks opaque_;  // early ray termination
   std::vector<std::vector<int>> order_;
 };
 

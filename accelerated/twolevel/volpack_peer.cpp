@@ -19,8 +19,10 @@
 #include "core/error.h"
 
 #ifdef FCV_HAVE_VOLPACK
+#include <malloc.h>
 #include <volpack.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -99,7 +101,10 @@ class VolPackPeer : public Variant {
     member_table_[1] = 1;
     check(vpSetClassifierTable(vpc_, 0, kDensityField, density_table_, sizeof(density_table_)), "density table");
     check(vpSetClassifierTable(vpc_, 1, kMemberField, member_table_, sizeof(member_table_)), "member table");
+    const std::size_t heap_before = heap_in_use();
     check(vpClassifyVolume(vpc_), "vpClassifyVolume");
+    const std::size_t heap_after = heap_in_use();
+    classified_bytes_ = heap_after > heap_before ? heap_after - heap_before : 0;
     // Colour: VolPack's lookup shader has one colour per material: the transfer function's
     // colour where it is most opaque.
     double best = -1, at = lo_;
@@ -134,11 +139,19 @@ class VolPackPeer : public Variant {
       }
     }
     out.counters["voxels"] = double(voxels_.size());
-    out.details = {{"max_ray_opacity", max_ray_opacity_}, {"min_voxel_opacity", min_voxel_opacity_}};
+    out.details = {{"max_ray_opacity", max_ray_opacity_}, {"min_voxel_opacity", min_voxel_opacity_},
+                   {"classified_bytes", classified_bytes_}, {"raw_voxel_bytes", voxels_.size() * sizeof(VolPackVoxel)}};
     return out;
   }
 
-  std::size_t model_bytes() const override { return voxels_.size() * sizeof(VolPackVoxel); }
+  // What VolPack renders from: the run-length encodings of the classified volume, one per
+  // principal axis (Lacroute & Levoy §4.1), which vpClassifyVolume builds inside the context.
+  // VolPack has no query for their size, so it is the heap's growth across that call (glibc's
+  // mallinfo2, mmapped blocks included; prepare() runs alone). Under a sanitizer's allocator
+  // mallinfo2 reports nothing: then the raw voxels it classified from (4 B per voxel) stand in.
+  std::size_t model_bytes() const override {
+    return classified_bytes_ > 0 ? classified_bytes_ : voxels_.size() * sizeof(VolPackVoxel);
+  }
 
  private:
   void check(vpResult r, const char* what) const {
@@ -186,6 +199,11 @@ class VolPackPeer : public Variant {
   Eigen::Vector3d colour_{1, 1, 1};
   double lo_ = 0, span_ = 1;
   double max_ray_opacity_ = 1, min_voxel_opacity_ = 0;  // as the context holds them
+  std::size_t classified_bytes_ = 0;                      // the run-length encodings (model_bytes)
+  static std::size_t heap_in_use() {
+    const struct mallinfo2 m = mallinfo2();
+    return m.uordblks + m.hblkhd;
+  }
   vpContext* vpc_ = nullptr;
 };
 

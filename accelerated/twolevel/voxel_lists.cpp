@@ -153,6 +153,26 @@ void VoxelLists::partition_entry(RenderList& list, RenderListEntry& e) {
   }
 }
 
+std::array<float, 4> classify_sample(const ObjectStyle& style, float value, double gradient_magnitude,
+                                     double modulation, const Eigen::Vector3d& p_index) {
+  switch (style.mode) {
+    case LocalMode::Dvr: {
+      const Eigen::Vector4f c = (*style.tf)(value);
+      return {c[0], c[1], c[2], float(double(c[3]) * modulation)};
+    }
+    case LocalMode::Mip:
+    case LocalMode::Lmip:
+    case LocalMode::Surface: return {float(modulation), 0, 0, 0};
+    case LocalMode::Xray: break;
+    case LocalMode::Contour: {
+      const double g = contour_surfaceness(style.contour, gradient_magnitude);
+      const double level = level_line_weight(style.contour.level_lines, p_index);
+      return {float(g), float(modulation), float(level * g * modulation), 0.0f};
+    }
+  }
+  return {0, 0, 0, 0};
+}
+
 void VoxelLists::classify_entry(RenderList& list, const RenderListEntry& e) {
   const BoundScene& b = *scene_;
   const AxisFrame f = list.frame;
@@ -168,24 +188,9 @@ void VoxelLists::classify_entry(RenderList& list, const RenderListEntry& e) {
         v.sample = {c[0], c[1], c[2], c[3]};
         continue;
       }
-      const double m = b.modulation(style, p[0], p[1], p[2]);
-      switch (style.mode) {
-        case LocalMode::Dvr: {
-          const Eigen::Vector4f c = (*style.tf)(v.value);
-          v.sample = {c[0], c[1], c[2], float(double(c[3]) * m)};
-          break;
-        }
-        case LocalMode::Mip:
-        case LocalMode::Lmip:
-        case LocalMode::Surface: v.sample[0] = float(m); break;
-        case LocalMode::Xray: break;
-        case LocalMode::Contour: {
-          const double g = contour_surfaceness(style.contour, b.gradient_magnitude(p[0], p[1], p[2]));
-          const double level = level_line_weight(style.contour.level_lines, Eigen::Vector3d(p[0], p[1], p[2]));
-          v.sample = {float(g), float(m), float(level * g * m), 0.0f};
-          break;
-        }
-      }
+      const double gradient_magnitude = style.mode == LocalMode::Contour ? b.gradient_magnitude(p[0], p[1], p[2]) : 0.0;
+      v.sample = classify_sample(style, v.value, gradient_magnitude, b.modulation(style, p[0], p[1], p[2]),
+                                 Eigen::Vector3d(p[0], p[1], p[2]));
     }
   }
 }

@@ -57,6 +57,13 @@ struct ListVoxel {
 };
 static_assert(sizeof(ListVoxel) == 32);
 
+// The classification ListVoxel::sample of a sample drawn in a visible `style` without voxel
+// colours, from its value, gradient magnitude (read by contours only), opacity modulation
+// (thesis §2.3.4) and index position (contour level lines): the voxels' own quantities
+// (VoxelLists::classify) or those resampled between them (bilinear_shear_warp.h). X-ray: zeros.
+std::array<float, 4> classify_sample(const ObjectStyle& style, float value, double gradient_magnitude,
+                                     double modulation, const Eigen::Vector3d& p_index);
+
 // Voxels [begin, end) of an entry drawn in one style.
 struct StyleRun {
   int style = -1;
@@ -105,6 +112,9 @@ class VoxelLists {
   const DirectionCode& code() const { return code_; }
 
   const RenderList& list(int axis) const { return lists_[std::size_t(axis)]; }
+  // For a renderer that rewrites the samples of its own lists every frame (the bilinear
+  // variant, bilinear_shear_warp.h): the voxels' fields may change, the entries, runs and keys not.
+  RenderList& mutable_list(int axis) { return lists_[std::size_t(axis)]; }
   // Voxels stored per principal axis (each is stored three times; by the axes built).
   std::size_t stored() const {
     return std::max({lists_[0].voxels.size(), lists_[1].voxels.size(), lists_[2].voxels.size()});

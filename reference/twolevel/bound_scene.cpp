@@ -49,13 +49,9 @@ double BoundScene::gradient_magnitude(int i, int j, int k) const {
 }
 
 double BoundScene::modulation(const ObjectStyle& style, int i, int j, int k) const {
-  switch (style.modulation.source) {
-    case OpacityModulation::Source::None: return 1.0;
-    case OpacityModulation::Source::GradientMagnitude: return style.modulation.factor(gradient_magnitude(i, j, k));
-    case OpacityModulation::Source::Distance:
-      return style.modulation.factor(distances.at(style.modulation.to_label).at(i, j, k));
-  }
-  return 1.0;
+  return modulation_factor(
+      style.modulation, [&] { return gradient_magnitude(i, j, k); },
+      [&](std::uint16_t label) { return double(distances.at(label).at(i, j, k)); });
 }
 
 }  // namespace fcv

@@ -21,6 +21,22 @@ namespace fcv {
 // per voxel length, the colours of the styles drawn with ObjectStyle::voxel_colours.
 using VoxelColours = std::vector<Eigen::Vector4f>;
 
+// The opacity modulation factor of a style (thesis §2.3.4) at a point, from the gradient
+// magnitude there (`gradient_magnitude()`) or the distance there to the object `to_label`
+// (`distance(to_label)`), whichever the modulation's source is; each is asked for only when
+// needed. One definition for every caller, at voxels or between them (the reference ray
+// caster's continuous positions, the bilinear shear-warp's resampled slices).
+template <class GradientMagnitude, class Distance>
+double modulation_factor(const OpacityModulation& modulation, const GradientMagnitude& gradient_magnitude,
+                         const Distance& distance) {
+  switch (modulation.source) {
+    case OpacityModulation::Source::None: return 1.0;
+    case OpacityModulation::Source::GradientMagnitude: return modulation.factor(gradient_magnitude());
+    case OpacityModulation::Source::Distance: return modulation.factor(distance(modulation.to_label));
+  }
+  return 1.0;
+}
+
 struct BoundScene {
   TwoLevelScene scene;
   std::shared_ptr<const Volume> volume;

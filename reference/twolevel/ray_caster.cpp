@@ -113,13 +113,9 @@ Eigen::Vector3d TwoLevelRayCaster::gradient(const Eigen::Vector3d& p_index) cons
 }
 
 double TwoLevelRayCaster::modulation(const ObjectStyle& style, const Eigen::Vector3d& p_index) const {
-  switch (style.modulation.source) {
-    case OpacityModulation::Source::None: return 1.0;
-    case OpacityModulation::Source::GradientMagnitude: return style.modulation.factor(gradient(p_index).norm());
-    case OpacityModulation::Source::Distance:
-      return style.modulation.factor(sample_trilinear(distances_.at(style.modulation.to_label), p_index));
-  }
-  return 1.0;
+  return modulation_factor(
+      style.modulation, [&] { return gradient(p_index).norm(); },
+      [&](std::uint16_t label) { return sample_trilinear(distances_.at(label), p_index); });
 }
 
 // The style drawn at p for object `object` (-1 none): the first clipping plane that cuts
