@@ -16,7 +16,8 @@
 //
 // Operations per Gaussian (one lane): 3 sub, 1 mul + 2 FMA (‖d‖²), 1 mul (·a), then 2^x:
 // 1 max (clamp), 1 add + 2 sub (rounding), 5 FMA (polynomial), 1 integer shift + add (2^n), 1 mul,
-// and 1 FMA (· w, accumulate): 25 flops counting an FMA as 2 (see bench/kernels/rbf_bench.cpp).
+// and 1 FMA (· w, accumulate): 25 flops counting an FMA as 2 (see bench/kernels/rbf_bench.cpp),
+// of which 8 FMAs (kFmasPerGaussian: the part of the work a device's FMA peak measures).
 #pragma once
 #include <bit>
 #include <cstdint>
@@ -28,6 +29,8 @@ namespace fcv::rbf {
 
 constexpr int kBatch = 16;     // fragments per batch of the OpenCL kernels and the generic Lanes below
 constexpr int kMaxLanes = 64;  // the widest batch of any ISA path (GaussianPath::lanes)
+// FMAs per Gaussian and lane (header comment: 2 for |d|², 5 for the polynomial, 1 for the sum).
+constexpr double kFmasPerGaussian = 8;
 
 // 2^f ≈ Σ kExp2Poly[k] f^k for f ∈ [−½, ½]: a degree-5 fit of relative error 1.6e-7 (2.4e-7 with float
 // rounding); 2^x = 2^f · 2^n for x = n + f, n the nearest integer.

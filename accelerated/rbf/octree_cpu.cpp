@@ -33,6 +33,7 @@ void add_octree_counters(const Octree& octree, const RenderFrame& frame, const O
   out.counters["gaussians_padding"] = work.padding;
   out.counters["gaussian_lane_slots"] = work.lane_slots;
   out.counters["gaussian_flops"] = 25 * work.lane_slots;  // gaussian_batch.h: 25 flops per lane and Gaussian
+  out.counters["gaussian_fmas"] = kFmasPerGaussian * work.lane_slots;  // of which FMAs: what an FMA peak measures
   out.counters["fragment_passes"] = work.passes;
   out.counters["gradients"] = double(gradients);
   out.counters["cells"] = double(octree.leaf_count());

@@ -30,7 +30,8 @@ struct OctreeWork;
 // "fragments", "gaussians_evaluated" (padding included; isosurface gradients are counted in
 // "gradients"), "gaussians_padding", "fragment_passes", "gaussian_lane_slots" (what the batches
 // compute, idle lanes included: it depends on the batch width), "gaussian_flops" (25 per lane slot,
-// gaussian_batch.h) and "gradients". octree-cpu adds "kernel_cpu_ms" (time in the batches, summed
+// gaussian_batch.h), "gaussian_fmas" (8 of them per lane slot, kFmasPerGaussian: the work an FMA
+// peak measures) and "gradients". octree-cpu adds "kernel_cpu_ms" (time in the batches, summed
 // over threads) and "kernel_gflop_per_s_per_core" (gaussian_flops / kernel_cpu_ms), rates that
 // fcv compare does not judge as work.
 void add_octree_counters(const Octree& octree, const RenderFrame& frame, const OctreeWork& work, std::size_t gradients,

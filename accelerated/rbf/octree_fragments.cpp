@@ -44,65 +44,97 @@ FragmentBatches CellTraversal::tile(std::size_t t, int width) const {
   std::size_t count = 0;
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) count += std::size_t(frame.span(x, y).end - frame.span(x, y).begin);
-  // Per fragment: its field index, its leaf's rank and its position relative to the leaf's origin.
+  // Per fragment, in visiting order: its field index and its position relative to its leaf's
+  // origin; per run of consecutive fragments in one leaf: the leaf's rank, where the run starts
+  // and how long it is. A row of the tile is visited slice by slice, pixel by pixel within a slice:
+  // neighbouring pixels of one slice are a pixel apart (the ray's next fragment a slice spacing,
+  // several pixels, away), so the leaf of the previous fragment usually still holds the next one and
+  // the octree is descended only where the walk enters another leaf.
   std::vector<std::size_t> index;
-  std::vector<int> leaf_rank;
   std::vector<std::array<float, 3>> local;
+  struct Run {
+    int rank;
+    std::uint32_t first, length;
+  };
+  std::vector<Run> runs;
   index.reserve(count);
-  leaf_rank.reserve(count);
   local.reserve(count);
-  std::vector<Eigen::Vector3d> line(std::size_t(std::max(frame.slices(), 1)));
+  const std::size_t depth = std::size_t(std::max(frame.slices(), 1));  // fragments a pixel has at most
+  std::vector<Eigen::Vector3d> row(std::size_t(kTile) * depth);          // the row's fragments, pixel by pixel
   int leaf = -1;
-  for (int y = y0; y < y1; ++y)
+  for (int y = y0; y < y1; ++y) {
+    int k_begin = std::numeric_limits<int>::max(), k_end = std::numeric_limits<int>::min();
     for (int x = x0; x < x1; ++x) {
       const RenderFrame::Span& s = frame.span(x, y);
       if (s.end <= s.begin) continue;
-      frame.fragments(x, y, line.data());
-      const std::size_t first = frame.field_offset(x, y);
-      for (int k = 0; k < s.end - s.begin; ++k) {
-        const Eigen::Vector3d& p = line[std::size_t(k)];
-        if (leaf < 0 || !inside(leaf, p)) leaf = octree_->leaf_of(p);  // the ray entered another leaf
+      frame.fragments(x, y, &row[std::size_t(x - x0) * depth]);
+      k_begin = std::min(k_begin, s.begin);
+      k_end = std::max(k_end, s.end);
+    }
+    for (int k = k_begin; k < k_end; ++k)
+      for (int x = x0; x < x1; ++x) {
+        const RenderFrame::Span& s = frame.span(x, y);
+        if (k < s.begin || k >= s.end) continue;
+        const Eigen::Vector3d& p = row[std::size_t(x - x0) * depth + std::size_t(k - s.begin)];
+        if (leaf < 0 || !inside(leaf, p)) {  // the walk entered another leaf
+          leaf = octree_->leaf_of(p);
+          runs.push_back({rank_[std::size_t(leaf)], std::uint32_t(index.size()), 0});
+        }
+        ++runs.back().length;
         const Eigen::Vector3d d = p - cells[std::size_t(leaf)].origin;
-        index.push_back(first + std::size_t(k));
-        leaf_rank.push_back(rank_[std::size_t(leaf)]);
+        index.push_back(frame.field_offset(x, y) + std::size_t(k - s.begin));
         local.push_back({float(d.x()), float(d.y()), float(d.z())});
       }
-    }
-  // Counting sort by leaf rank: each leaf's fragments together, leaves front to back.
-  std::vector<std::uint32_t> start(order_.size() + 1, 0);
-  for (int r : leaf_rank) ++start[std::size_t(r) + 1];
-  std::size_t batches = 0;
+  }
+  // Counting sort of the runs by leaf rank: each leaf's fragments together, leaves front to back;
+  // per leaf, its first batch.
   const std::size_t W = std::size_t(width);
-  for (std::size_t r = 0; r < order_.size(); ++r) {
-    batches += (start[r + 1] + W - 1) / W;
-    start[r + 1] += start[r];
-  }
-  std::vector<std::uint32_t> sorted(index.size());
-  {
-    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < index.size(); ++i) sorted[next[std::size_t(leaf_rank[i])]++] = std::uint32_t(i);
-  }
+  std::vector<std::uint32_t> in_leaf(order_.size(), 0);
+  for (const Run& r : runs) in_leaf[std::size_t(r.rank)] += r.length;
+  std::vector<std::uint32_t> first_batch(order_.size() + 1, 0);
+  for (std::size_t r = 0; r < order_.size(); ++r) first_batch[r + 1] = first_batch[r] + std::uint32_t((in_leaf[r] + W - 1) / W);
+  const std::size_t batches = first_batch.back();
   FragmentBatches out;
   out.width = width;
-  out.leaf.reserve(batches);
-  out.lanes.reserve(batches);
+  out.leaf.resize(batches);
+  out.lanes.resize(batches);
   out.field_index.resize(batches * W);
   out.xyz.resize(batches * 3 * W);
-  std::size_t b = 0;
-  for (std::size_t r = 0; r < order_.size(); ++r)
-    for (std::size_t f = start[r]; f < start[r + 1]; f += W, ++b) {
-      const std::size_t n = std::min<std::size_t>(W, start[r + 1] - f);
-      out.leaf.push_back(order_[r]);
-      out.lanes.push_back(int(n));
-      float* xyz = &out.xyz[b * 3 * W];
-      for (std::size_t p = 0; p < W; ++p) {
-        const std::size_t i = sorted[f + std::min(p, n - 1)];
-        out.field_index[b * W + p] = index[i];
-        xyz[p] = local[i][0];
-        xyz[W + p] = local[i][1];
-        xyz[2 * W + p] = local[i][2];
+  // Fragment j of a leaf goes to lane j mod W of the leaf's batch j / W.
+  auto put = [&](std::size_t b, std::size_t p, std::size_t i) {
+    out.field_index[b * W + p] = index[i];
+    float* xyz = &out.xyz[b * 3 * W];
+    xyz[p] = local[i][0];
+    xyz[W + p] = local[i][1];
+    xyz[2 * W + p] = local[i][2];
+  };
+  std::vector<std::uint32_t> placed(order_.size(), 0);
+  for (const Run& r : runs) {
+    std::uint32_t& j = placed[std::size_t(r.rank)];
+    std::size_t b = first_batch[std::size_t(r.rank)] + j / W, p = j % W;  // (no division per fragment)
+    for (std::uint32_t i = r.first; i < r.first + r.length; ++i) {
+      put(b, p, i);
+      if (++p == W) {
+        p = 0;
+        ++b;
       }
     }
+    j += r.length;
+  }
+  // Each leaf's batches; the unused lanes of its last batch repeat its last fragment.
+  for (std::size_t r = 0; r < order_.size(); ++r) {
+    if (in_leaf[r] == 0) continue;
+    for (std::size_t b = first_batch[r]; b < first_batch[r + 1]; ++b) {
+      out.leaf[b] = order_[r];
+      out.lanes[b] = int(std::min<std::size_t>(W, in_leaf[r] - (b - first_batch[r]) * W));
+    }
+    const std::size_t last = first_batch[r + 1] - 1, used = std::size_t(out.lanes[last]);
+    float* xyz = &out.xyz[last * 3 * W];
+    for (std::size_t p = used; p < W; ++p) {
+      out.field_index[last * W + p] = out.field_index[last * W + used - 1];
+      for (std::size_t a = 0; a < 3; ++a) xyz[a * W + p] = xyz[a * W + used - 1];
+    }
+  }
   return out;
 }
 

@@ -1,10 +1,11 @@
 // Cell-wise reconstruction of a frame's fragments with the octree (seed paper §6.1–6.3).
 //
 // The frame is cut into tiles of kTile × kTile pixels. In a tile every fragment is located in its
-// leaf — walking each pixel's ray slice by slice, the leaf of the previous fragment is kept while
-// the fragment stays inside it, so the octree is descended only where a ray enters a new leaf —
-// and the leaves are visited in the front-to-back order of the recursive child sort
-// (Octree::leaves_front_to_back). Each leaf's fragments form batches of kBatch, positions relative
+// leaf — walking each row of the tile slice by slice and, in a slice, pixel by pixel, the leaf of
+// the previous fragment is kept while the fragment stays inside it, so the octree is descended
+// only where the walk enters another leaf — and the leaves are visited in the front-to-back order
+// of the recursive child sort (Octree::leaves_front_to_back). Every lane of a batch is its own
+// sum, so which fragments share a batch changes no fragment's value. Each leaf's fragments form batches of kBatch, positions relative
 // to the leaf's origin in float, that are evaluated against the leaf's contiguous RBF list
 // (gaussian_batch.h on the CPU, the OpenCL kernels on a device). With fixed fragment-program
 // sizes a leaf's list is evaluated in passes of at most Octree::pass_size() RBFs, the running sum

@@ -5,17 +5,25 @@
 //
 // A work-item evaluates one batch of 16 fragments of one leaf as float16 vectors (explicit
 // vectors are what PoCL vectorizes well, TOOLCHAIN.md; on a GPU they are 16 independent lanes),
-// work-groups of kLocal batches; every lane of a work-item reads the same RBF list, so there is no
-// divergence and no per-fragment cell lookup on the device (the host groups fragments by leaf).
+// work-groups of 8 batches on a CPU device, two warps on a GPU; every lane of a work-item reads
+// the same RBF list, so there is no divergence and no per-fragment cell lookup on the device (the
+// host groups fragments by leaf).
 // 2^x is the polynomial of gaussian_batch.h (the same coefficients, passed as -D options) instead
 // of the built-in exp2: PoCL's exp2 costs ~3× more here, and the rounding trick needs IEEE adds,
 // so the program is built with -cl-mad-enable, not -cl-fast-relaxed-math.
 // Coordinates are local to the leaf's centre, so that the half variant, which stores centres and
 // fragment positions as half floats (vload_half: the paper's 16-bit registers, §7), keeps its
 // 11-bit mantissa for the short distances inside a cell; its arithmetic stays float where the
-// device has no cl_khr_fp16 (PoCL). The per-frame buffers (fragment batches, their leaves, the
-// results) are allocated host-visible once and re-used while large enough, filled and read
-// through maps (no copy on a CPU device).
+// device has no cl_khr_fp16 (PoCL).
+//
+// The host's part of a frame (traversal and batching, octree_fragments.h; upload; bias and corner
+// error; compositing) is cut into chunks of tiles with two chunks in flight: while the device
+// evaluates chunk c, the host builds and uploads chunk c + 1 (non-blocking writes on a second
+// queue), then reads back chunk c − 1 and adds its offsets. The per-chunk buffers are kept and
+// grown while too small; on a CPU device they are host-visible and mapped instead (no copies). Every lane is its own sum, so the field does not depend on the chunking
+// (tests/rbf/opencl_host_test.cpp). By default a GPU gets 4 chunks a frame, a CPU device one (its
+// kernel and the host share the cores); FCV_OPENCL_CHUNK_TILES sets it (octree_opencl.h). The
+// frame's counters say where the time went (host_*_ms, kernel_ms, kernel_span_ms, render_ms).
 //
 // Without an OpenCL platform or device at run time, or in a build without OpenCL
 // (FCV_WITH_OPENCL=OFF), the variants render with octree-cpu, say so once on stderr, and every
@@ -27,6 +35,8 @@
 
 #include "accelerated/rbf/octree_cpu.h"
 
+#include <cctype>
+#include <cstdlib>
 #include <iostream>
 #include <mutex>
 #include <set>
@@ -37,6 +47,21 @@ namespace fcv::rbf {
 OpenClTestHooks& opencl_test_hooks() {
   static OpenClTestHooks hooks;
   return hooks;
+}
+
+std::string opencl_platform_choice() {
+  const char* env = std::getenv("FCV_OPENCL_PLATFORM");
+  return env ? std::string(env) : std::string();
+}
+
+bool opencl_platform_matches(const std::string& wanted, const std::string& name, const std::string& vendor) {
+  if (wanted.empty()) return true;
+  auto lower = [](std::string t) {
+    for (char& ch : t) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    return t;
+  };
+  const std::string w = lower(wanted);
+  return lower(name).find(w) != std::string::npos || lower(vendor).find(w) != std::string::npos;
 }
 
 namespace {
@@ -63,7 +88,10 @@ void say_fallback(const std::string& variant, const std::string& reason) {
 #include <CL/opencl.hpp>
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <iomanip>
 #include <sstream>
@@ -168,7 +196,8 @@ std::uint16_t to_half(float f) {
   return std::uint16_t(sign | h);
 }
 
-// The OpenCL device a variant runs on: a GPU first, else any device. `why` is non-empty when the
+// The OpenCL device a variant runs on: a GPU first, else any device, on the platforms that
+// FCV_OPENCL_PLATFORM names (octree_opencl.h; unset: every platform). `why` is non-empty when the
 // machine has none (no platform, no device): the only case in which the variants fall back.
 struct FoundDevice {
   cl::Platform platform;
@@ -193,10 +222,14 @@ FoundDevice find_device() {
     found.why = "no OpenCL platform";
     return found;
   }
+  const std::string wanted = opencl_platform_choice();
   std::vector<std::pair<cl::Platform, cl::Device>> devices;
-  std::string names;
+  std::string names, all;
   for (const auto& p : platforms) {
-    names += (names.empty() ? "" : ", ") + p.getInfo<CL_PLATFORM_NAME>();
+    const std::string name = p.getInfo<CL_PLATFORM_NAME>();
+    all += (all.empty() ? "\"" : ", \"") + name + "\" (" + p.getInfo<CL_PLATFORM_VENDOR>() + ")";
+    if (!opencl_platform_matches(wanted, name, p.getInfo<CL_PLATFORM_VENDOR>())) continue;
+    names += (names.empty() ? "" : ", ") + name;
     std::vector<cl::Device> d;
     try { p.getDevices(CL_DEVICE_TYPE_ALL, &d); } catch (const cl::Error&) { continue; }  // CL_DEVICE_NOT_FOUND
     for (const auto& dev : d) {
@@ -206,6 +239,8 @@ FoundDevice find_device() {
         devices.push_back({p, dev});
     }
   }
+  if (!wanted.empty() && names.empty())
+    fail_input("FCV_OPENCL_PLATFORM", "no OpenCL platform's name or vendor contains \"" + wanted + "\"; the platforms here: " + all);
   if (devices.empty()) {
     found.why = "no OpenCL device on the platforms " + names;
     return found;
@@ -238,6 +273,7 @@ class OctreeOpenCl : public Variant {
         device_ = found.device;
         context_ = cl::Context(device_);
         queue_ = cl::CommandQueue(context_, device_, CL_QUEUE_PROFILING_ENABLE);
+        io_queue_ = cl::CommandQueue(context_, device_);
       } catch (const cl::Error& e) {  // a device that cannot be used is the machine's problem, not the kernels'
         fallback_reason_ = "OpenCL device " + found.device.getInfo<CL_DEVICE_NAME>() + " unusable (" + e.what() +
                            ": error " + std::to_string(e.err()) + ")";
@@ -250,6 +286,9 @@ class OctreeOpenCl : public Variant {
       return;
     }
     code_path_ = "opencl: " + found.platform.getInfo<CL_PLATFORM_NAME>() + " / " + device_.getInfo<CL_DEVICE_NAME>();
+    gpu_ = device_.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_GPU;
+    mapped_ = !gpu_ && !opencl_test_hooks().write_buffers;
+    env_chunk_tiles_ = chunk_tiles_from_environment();
     // From here on every failure is a bug (the kernels, the host code): thrown, never rendered around.
     const std::string& source = opencl_test_hooks().kernel_source ? *opencl_test_hooks().kernel_source : opencl_kernel_source();
     std::string step;
@@ -273,6 +312,13 @@ class OctreeOpenCl : public Variant {
       reconstruct_ = cl::Kernel(program_, "reconstruct");
       step = "clCreateKernel(gradient)";
       gradient_ = cl::Kernel(program_, "gradient");
+      // Work-group size: kCpuLocal on a CPU device; on a GPU two of its preferred multiples (a warp
+      // or wavefront each; 8 work-items would leave three quarters of a 32-wide warp idle).
+      local_ = kCpuLocal;
+      if (gpu_) {
+        const std::size_t multiple = reconstruct_.getWorkGroupInfo<CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE>(device_);
+        local_ = std::min(2 * std::max<std::size_t>(multiple, 1), reconstruct_.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(device_));
+      }
       step = "uploading the octree";
       upload_octree();
     } catch (const cl::Error& e) {
@@ -288,75 +334,57 @@ class OctreeOpenCl : public Variant {
       out.counters["opencl_fallback"] = 1;
       return out;
     }
+    const auto frame_start = Clock::now();
     const RenderFrame& frame = *scene_.frame;
     const CellTraversal traversal(*octree_, frame);
-    std::vector<FragmentBatches> tiles(traversal.tiles());
-    std::vector<OctreeWork> tile_work(tiles.size());
-    parallel_for(0, tiles.size(), threads_, [&](std::size_t t) {
-      tiles[t] = traversal.tile(t);
-      tile_work[t] = traversal.work(tiles[t]);
-    });
-    // The tiles' batches one after another in the (re-used) device buffers.
-    std::vector<std::size_t> first_batch(tiles.size() + 1, 0);
-    OctreeWork work;
-    for (std::size_t t = 0; t < tiles.size(); ++t) {
-      first_batch[t + 1] = first_batch[t] + tiles[t].size();
-      work.add(tile_work[t]);
-    }
-    const std::size_t batches = first_batch.back();
     RenderOutput out;
     out.code_path = code_path_;
     out.field.resize(frame.fragment_count());
-    double kernel_ms = 0;
-    if (batches > 0) {
-      reserve(batches);
-      const std::size_t elem = half_ ? sizeof(std::uint16_t) : sizeof(float);
-      void* frag = queue_.enqueueMapBuffer(frag_, CL_TRUE, CL_MAP_WRITE_INVALIDATE_REGION, 0, batches * 3 * kBatch * elem);
-      int* leaf = static_cast<int*>(queue_.enqueueMapBuffer(leaf_, CL_TRUE, CL_MAP_WRITE_INVALIDATE_REGION, 0, batches * sizeof(int)));
-      parallel_for(0, tiles.size(), threads_, [&](std::size_t t) {
-        const FragmentBatches& tile = tiles[t];
-        std::copy(tile.leaf.begin(), tile.leaf.end(), leaf + first_batch[t]);
-        const std::size_t o = first_batch[t] * 3 * kBatch;
-        if (half_) {
-          std::uint16_t* h = static_cast<std::uint16_t*>(frag) + o;
-          for (std::size_t i = 0; i < tile.xyz.size(); ++i) h[i] = to_half(tile.xyz[i]);
-        } else {
-          std::copy(tile.xyz.begin(), tile.xyz.end(), static_cast<float*>(frag) + o);
-        }
-      });
-      queue_.enqueueUnmapMemObject(frag_, frag);
-      queue_.enqueueUnmapMemObject(leaf_, leaf);
-      int arg = 0;
-      for (const cl::Buffer* b : {&frag_, &leaf_, &leaf_rbfs_, &cx_, &cy_, &cz_, &a_, &w_}) reconstruct_.setArg(arg++, *b);
-      reconstruct_.setArg(arg++, cl_uint(std::min<std::uint32_t>(octree_->pass_size(), 1u << 30)));
-      reconstruct_.setArg(arg++, cl_uint(batches));
-      reconstruct_.setArg(arg++, out_);
-      cl::Event done;
-      const std::size_t global = (batches + kLocal - 1) / kLocal * kLocal;
-      queue_.enqueueNDRangeKernel(reconstruct_, cl::NullRange, cl::NDRange(global), cl::NDRange(kLocal), nullptr, &done);
-      const float* values = static_cast<const float*>(
-          queue_.enqueueMapBuffer(out_, CL_TRUE, CL_MAP_READ, 0, batches * kBatch * sizeof(float)));
-      kernel_ms += 1e-6 * double(done.getProfilingInfo<CL_PROFILING_COMMAND_END>() - done.getProfilingInfo<CL_PROFILING_COMMAND_START>());
-      parallel_for(0, tiles.size(), threads_, [&](std::size_t t) {
-        const FragmentBatches& tile = tiles[t];
-        for (std::size_t b = 0; b < tile.size(); ++b)
-          for (int p = 0; p < tile.lanes[b]; ++p) {  // Fig. 5: "add bias and interpolated error"
-            const float v = values[(first_batch[t] + b) * kBatch + std::size_t(p)];
-            out.field[tile.field_index[b * kBatch + std::size_t(p)]] = double(v + traversal.offset(tile, b, p));
-          }
-      });
-      queue_.enqueueUnmapMemObject(out_, const_cast<float*>(values));
+    // The frame in chunks of tiles, two chunks in flight (file comment): while the device evaluates
+    // chunk c, the host builds and uploads chunk c + 1, then takes chunk c − 1's values.
+    const std::size_t chunk_tiles = tiles_per_chunk(traversal.tiles());
+    const std::size_t chunks = (traversal.tiles() + chunk_tiles - 1) / chunk_tiles;
+    FramePhases phases;
+    OctreeWork work;
+    try {
+      for (std::size_t c = 0; c < chunks; ++c) {
+        Chunk& chunk = chunks_[c % 2];
+        build(traversal, c * chunk_tiles, std::min(traversal.tiles(), (c + 1) * chunk_tiles), chunk, work, phases);
+        launch(chunk, phases);
+        if (c > 0) finish(traversal, chunks_[(c - 1) % 2], out.field, phases);
+      }
+      if (chunks > 0) finish(traversal, chunks_[(chunks - 1) % 2], out.field, phases);
+    } catch (const cl::Error& e) {
+      throw std::runtime_error("rbf/" + name() + ": " + e.what() + " failed on " + code_path_ + " (error " + std::to_string(e.err()) + ")");
     }
+    double kernel_ms = phases.kernel_ms;
     std::vector<Eigen::Vector3d> gradients;
     if (scene_.rbf.mode == RenderMode::Iso) kernel_ms += iso_gradients(out.field, gradients);
+    const auto compose_start = Clock::now();
     std::size_t hits = 0;
     out.image = compose_image(frame, scene_.rbf, out.field,
                               [&](int x, int y, const Eigen::Vector3d&) { return gradients[std::size_t(y) * std::size_t(frame.width()) + std::size_t(x)]; },
                               threads_, &hits);
+    const double compose_ms = ms_since(compose_start);
     add_octree_counters(*octree_, frame, work, hits, out);
+    out.counters["chunks"] = double(chunks);
+    // Where the frame's time went (host wall clock; kernel_ms from the device's profiling).
     out.counters["kernel_ms"] = kernel_ms;
-    // Throughput of the reconstruct kernel: the Gaussians its batches compute (idle lanes included) per second.
-    if (kernel_ms > 0) out.counters["kernel_gaussians_per_s"] = work.lane_slots / (1e-3 * kernel_ms);
+    out.counters["kernel_span_ms"] = phases.kernel_span_ms();
+    out.counters["host_traversal_ms"] = phases.traversal_ms;
+    out.counters["host_upload_ms"] = phases.upload_ms;
+    out.counters["host_wait_ms"] = phases.wait_ms;
+    out.counters["host_results_ms"] = phases.results_ms;
+    out.counters["host_compose_ms"] = compose_ms;
+    const double render_ms = ms_since(frame_start);
+    out.counters["render_ms"] = render_ms;
+    // Throughput of the reconstruct kernel: the Gaussians its batches compute (idle lanes included) per second,
+    // and the FMAs' GFLOP/s (2 flops an FMA) over the kernels alone and over the whole frame.
+    if (phases.kernel_ms > 0) {  // the reconstruct kernels' own time (kernel_ms adds the isosurface gradients)
+      out.counters["kernel_gaussians_per_s"] = work.lane_slots / (1e-3 * phases.kernel_ms);
+      out.counters["kernel_fma_gflop_per_s"] = 2 * kFmasPerGaussian * work.lane_slots / (1e6 * phases.kernel_ms);
+    }
+    if (render_ms > 0) out.counters["frame_fma_gflop_per_s"] = 2 * kFmasPerGaussian * work.lane_slots / (1e6 * render_ms);
     return out;
   }
 
@@ -366,7 +394,35 @@ class OctreeOpenCl : public Variant {
   }
 
  private:
-  static constexpr std::size_t kLocal = 8;  // work-items (batches of 16 fragments) per work-group
+  static constexpr std::size_t kCpuLocal = 8;  // work-items (batches of 16 fragments) per work-group on a CPU device
+  static constexpr std::size_t kGpuChunks = 4;  // chunks per frame on a GPU (tiles_per_chunk)
+  using Clock = std::chrono::steady_clock;
+  static double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+  // One chunk of a frame: its tiles' batches on the host, packed into its device buffers (through
+  // host arrays on a GPU; persistent, grown while too small), the event of its kernel.
+  struct Chunk {
+    std::vector<FragmentBatches> tiles;
+    std::vector<std::size_t> first_batch;  // per tile, plus the chunk's total
+    std::size_t batches() const { return first_batch.empty() ? 0 : first_batch.back(); }
+    // Where written (a GPU; empty where mapped):
+    std::vector<float, UninitializedAllocator<float>> xyz_host;                  // float storage: 3 kBatch per batch
+    std::vector<std::uint16_t, UninitializedAllocator<std::uint16_t>> half_host;  // half storage: the same as half bits
+    std::vector<int> leaf_host;                                                  // per batch
+    std::vector<float, UninitializedAllocator<float>> values;                    // the kernel's sums, kBatch per batch
+    cl::Buffer frag, leaf, out;
+    std::size_t capacity = 0;  // batches the arrays and buffers hold
+    cl::Event kernel_done;     // set while the chunk's kernel is in flight
+    bool in_flight = false;
+  };
+  // A frame's host phases (wall clock, summed over chunks) and the device's kernel times.
+  struct FramePhases {
+    double traversal_ms = 0, upload_ms = 0, wait_ms = 0, results_ms = 0;
+    double kernel_ms = 0;                        // sum of the kernels' execution times
+    cl_ulong first_start = 0, last_end = 0;      // device clock: the first kernel's start, the last one's end
+    double kernel_span_ms() const { return last_end > first_start ? 1e-6 * double(last_end - first_start) : 0; }
+  };
+
   std::string name() const { return half_ ? "octree-opencl-half" : "octree-opencl"; }
   bool half_;
   int threads_ = 0;
@@ -377,21 +433,155 @@ class OctreeOpenCl : public Variant {
   std::unique_ptr<OctreeCpu> fallback_;
   cl::Device device_;
   cl::Context context_;
-  cl::CommandQueue queue_;
+  cl::CommandQueue queue_;     // kernels (in order, profiled)
+  cl::CommandQueue io_queue_;  // the chunks' uploads, read-backs and maps: an upload does not wait behind a running kernel
   cl::Program program_;
   cl::Kernel reconstruct_, gradient_;
   cl::Buffer leaf_rbfs_, cx_, cy_, cz_, a_, w_;
-  cl::Buffer frag_, leaf_, out_;  // per-frame batches, re-used while large enough
-  std::size_t capacity_ = 0;      // batches the per-frame buffers hold
+  std::array<Chunk, 2> chunks_;
+  bool gpu_ = false;
+  bool mapped_ = false;             // a CPU device: chunks' buffers mapped, not written and read (launch)
+  std::size_t local_ = kCpuLocal;   // work-group size of "reconstruct"
+  std::size_t env_chunk_tiles_ = 0;  // FCV_OPENCL_CHUNK_TILES (0: unset)
 
-  // Grows the per-frame buffers to hold `batches` (host-visible: mapped without a copy on a CPU device).
-  void reserve(std::size_t batches) {
-    if (batches <= capacity_) return;
-    capacity_ = std::max(batches, capacity_ + capacity_ / 2);
+  // Tiles per chunk of a frame of `tiles` tiles: the test hook, else FCV_OPENCL_CHUNK_TILES, else
+  // kGpuChunks chunks on a GPU (each still tens of thousands of work-items at 400²) and one on any
+  // other device: on a CPU device the kernel and the host share the cores, and overlapping them
+  // was no faster (neghip 400², 2 cores, PoCL). At least 1, at most the frame.
+  std::size_t tiles_per_chunk(std::size_t tiles) const {
+    tiles = std::max<std::size_t>(tiles, 1);
+    std::size_t n = gpu_ ? (tiles + kGpuChunks - 1) / kGpuChunks : tiles;
+    if (env_chunk_tiles_ > 0) n = env_chunk_tiles_;
+    if (opencl_test_hooks().chunk_tiles > 0) n = opencl_test_hooks().chunk_tiles;
+    return std::min(n, tiles);
+  }
+  // FCV_OPENCL_CHUNK_TILES=N (N ≥ 1; N ≥ the frame's tiles: one chunk, no overlap); 0 when unset.
+  static std::size_t chunk_tiles_from_environment() {
+    const char* env = std::getenv("FCV_OPENCL_CHUNK_TILES");
+    if (!env || !*env) return 0;
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(env, &end, 10);
+    if (*end != '\0' || n == 0 || env[0] == '-')
+      fail_input("FCV_OPENCL_CHUNK_TILES", std::string("expected a positive number of tiles per chunk, got \"") + env + "\"");
+    return std::size_t(n);
+  }
+
+  // The batches of tiles [begin, end) into `chunk` (its previous kernel is finished), their work into `work`.
+  void build(const CellTraversal& traversal, std::size_t begin, std::size_t end, Chunk& chunk, OctreeWork& work,
+             FramePhases& phases) {
+    const auto start = Clock::now();
+    chunk.tiles.resize(end - begin);
+    std::vector<OctreeWork> tile_work(end - begin);
+    parallel_for(begin, end, threads_, [&](std::size_t t) {
+      chunk.tiles[t - begin] = traversal.tile(t);
+      tile_work[t - begin] = traversal.work(chunk.tiles[t - begin]);
+    });
+    chunk.first_batch.assign(chunk.tiles.size() + 1, 0);
+    for (std::size_t t = 0; t < chunk.tiles.size(); ++t) {
+      chunk.first_batch[t + 1] = chunk.first_batch[t] + chunk.tiles[t].size();
+      work.add(tile_work[t]);
+    }
+    phases.traversal_ms += ms_since(start);
+  }
+
+  // Packs the chunk's batches (the tiles' batches one after another) and enqueues their upload and
+  // its kernel, neither waited for: the host goes on with the next chunk. On a GPU they are packed
+  // into host arrays and written (a map is a command too, and would wait behind the running kernel);
+  // on a CPU device, one chunk a frame, straight into the mapped buffers (no copy).
+  void launch(Chunk& chunk, FramePhases& phases) {
+    const std::size_t batches = chunk.batches();
+    if (batches == 0) return;
+    const auto start = Clock::now();
+    reserve(chunk, batches);
+    const std::size_t frag_bytes = batches * 3 * kBatch * (half_ ? sizeof(std::uint16_t) : sizeof(float));
+    void* frag = half_ ? static_cast<void*>(chunk.half_host.data()) : static_cast<void*>(chunk.xyz_host.data());
+    int* leaf = chunk.leaf_host.data();
+    if (mapped_) {
+      frag = io_queue_.enqueueMapBuffer(chunk.frag, CL_TRUE, CL_MAP_WRITE_INVALIDATE_REGION, 0, frag_bytes);
+      leaf = static_cast<int*>(io_queue_.enqueueMapBuffer(chunk.leaf, CL_TRUE, CL_MAP_WRITE_INVALIDATE_REGION, 0, batches * sizeof(int)));
+    }
+    parallel_for(0, chunk.tiles.size(), threads_, [&](std::size_t t) {
+      const FragmentBatches& tile = chunk.tiles[t];
+      std::copy(tile.leaf.begin(), tile.leaf.end(), leaf + chunk.first_batch[t]);
+      const std::size_t o = chunk.first_batch[t] * 3 * kBatch;
+      if (half_) {
+        std::uint16_t* h = static_cast<std::uint16_t*>(frag) + o;
+        for (std::size_t i = 0; i < tile.xyz.size(); ++i) h[i] = to_half(tile.xyz[i]);
+      } else {
+        std::copy(tile.xyz.begin(), tile.xyz.end(), static_cast<float*>(frag) + o);
+      }
+    });
+    std::vector<cl::Event> ready(2);
+    if (mapped_) {
+      io_queue_.enqueueUnmapMemObject(chunk.frag, frag, nullptr, &ready[0]);
+      io_queue_.enqueueUnmapMemObject(chunk.leaf, leaf, nullptr, &ready[1]);
+    } else {
+      io_queue_.enqueueWriteBuffer(chunk.frag, CL_FALSE, 0, frag_bytes, frag, nullptr, &ready[0]);
+      io_queue_.enqueueWriteBuffer(chunk.leaf, CL_FALSE, 0, batches * sizeof(int), leaf, nullptr, &ready[1]);
+    }
+    io_queue_.flush();
+    int arg = 0;
+    for (const cl::Buffer* b : {&chunk.frag, &chunk.leaf, &leaf_rbfs_, &cx_, &cy_, &cz_, &a_, &w_}) reconstruct_.setArg(arg++, *b);
+    reconstruct_.setArg(arg++, cl_uint(std::min<std::uint32_t>(octree_->pass_size(), 1u << 30)));
+    reconstruct_.setArg(arg++, cl_uint(batches));
+    reconstruct_.setArg(arg++, chunk.out);
+    const std::size_t global = (batches + local_ - 1) / local_ * local_;
+    queue_.enqueueNDRangeKernel(reconstruct_, cl::NullRange, cl::NDRange(global), cl::NDRange(local_), &ready, &chunk.kernel_done);
+    queue_.flush();
+    chunk.in_flight = true;
+    phases.upload_ms += ms_since(start);
+  }
+
+  // Waits for the chunk's kernel, reads its values and writes them, plus bias and corner error, into `field`.
+  void finish(const CellTraversal& traversal, Chunk& chunk, std::vector<double>& field, FramePhases& phases) {
+    if (!chunk.in_flight) return;
+    auto start = Clock::now();
+    const std::vector<cl::Event> done = {chunk.kernel_done};
+    const std::size_t out_bytes = chunk.batches() * kBatch * sizeof(float);
+    const float* values = chunk.values.data();
+    if (mapped_)
+      values = static_cast<const float*>(io_queue_.enqueueMapBuffer(chunk.out, CL_TRUE, CL_MAP_READ, 0, out_bytes, &done));
+    else
+      io_queue_.enqueueReadBuffer(chunk.out, CL_TRUE, 0, out_bytes, chunk.values.data(), &done);
+    chunk.in_flight = false;
+    phases.wait_ms += ms_since(start);
+    start = Clock::now();
+    const cl_ulong kernel_start = chunk.kernel_done.getProfilingInfo<CL_PROFILING_COMMAND_START>();
+    const cl_ulong kernel_end = chunk.kernel_done.getProfilingInfo<CL_PROFILING_COMMAND_END>();
+    phases.kernel_ms += 1e-6 * double(kernel_end - kernel_start);
+    if (phases.first_start == 0 || kernel_start < phases.first_start) phases.first_start = kernel_start;
+    phases.last_end = std::max(phases.last_end, kernel_end);
+    parallel_for(0, chunk.tiles.size(), threads_, [&](std::size_t t) {
+      const FragmentBatches& tile = chunk.tiles[t];
+      for (std::size_t b = 0; b < tile.size(); ++b)
+        for (int p = 0; p < tile.lanes[b]; ++p) {  // Fig. 5: "add bias and interpolated error"
+          const float v = values[(chunk.first_batch[t] + b) * kBatch + std::size_t(p)];
+          field[tile.field_index[b * kBatch + std::size_t(p)]] = double(v + traversal.offset(tile, b, p));
+        }
+    });
+    if (mapped_) {
+      io_queue_.enqueueUnmapMemObject(chunk.out, const_cast<float*>(values));
+      io_queue_.finish();
+    }
+    phases.results_ms += ms_since(start);
+  }
+
+  // Grows the chunk's device buffers (host-visible where mapped) and host arrays (where written) to hold `batches`.
+  void reserve(Chunk& chunk, std::size_t batches) {
+    if (batches <= chunk.capacity) return;
+    chunk.capacity = std::max(batches, chunk.capacity + chunk.capacity / 2);
     const std::size_t elem = half_ ? sizeof(std::uint16_t) : sizeof(float);
-    frag_ = cl::Buffer(context_, CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, capacity_ * 3 * kBatch * elem);
-    leaf_ = cl::Buffer(context_, CL_MEM_READ_ONLY | CL_MEM_ALLOC_HOST_PTR, capacity_ * sizeof(int));
-    out_ = cl::Buffer(context_, CL_MEM_WRITE_ONLY | CL_MEM_ALLOC_HOST_PTR, capacity_ * kBatch * sizeof(float));
+    const cl_mem_flags host = mapped_ ? CL_MEM_ALLOC_HOST_PTR : 0;
+    chunk.frag = cl::Buffer(context_, CL_MEM_READ_ONLY | host, chunk.capacity * 3 * kBatch * elem);
+    chunk.leaf = cl::Buffer(context_, CL_MEM_READ_ONLY | host, chunk.capacity * sizeof(int));
+    chunk.out = cl::Buffer(context_, CL_MEM_WRITE_ONLY | host, chunk.capacity * kBatch * sizeof(float));
+    if (mapped_) return;
+    if (half_)
+      chunk.half_host.resize(chunk.capacity * 3 * kBatch);
+    else
+      chunk.xyz_host.resize(chunk.capacity * 3 * kBatch);
+    chunk.leaf_host.resize(chunk.capacity);
+    chunk.values.resize(chunk.capacity * kBatch);
   }
 
   // Floats as the variant stores them: float, or half bits.
