@@ -36,8 +36,24 @@ endif()
 if(FCV_NATIVE)
   add_compile_options(-march=native)
 endif()
+# The libFuzzer targets (fuzz/README.md) are built beside the sanitizer tests, from the same
+# instrumented libraries: with FCV_FUZZ every library is also compiled with libFuzzer's coverage
+# instrumentation (without its main; the test programs link the sanitizers' no-op coverage
+# callbacks), and each target in fuzz/ links -fsanitize=fuzzer on top. One instrumented build
+# serves both.
+option(FCV_FUZZ "Build the libFuzzer targets in fuzz/ (clang; with FCV_SANITIZE)" OFF)
+if(FCV_FUZZ AND NOT (FCV_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang"))
+  message(FATAL_ERROR "FCV_FUZZ needs FCV_SANITIZE and clang (libFuzzer): found ${CMAKE_CXX_COMPILER_ID}")
+endif()
 if(FCV_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  set(fcv_sanitizers "address,undefined")
+  if(FCV_FUZZ)
+    set(fcv_sanitizers "fuzzer-no-link,address,undefined")
+  endif()
+  # (in the flags rather than add_compile_options: the same command lines as a plain
+  # -DCMAKE_CXX_FLAGS=-fsanitize=... build, so that ccache shares their objects)
+  string(PREPEND CMAKE_CXX_FLAGS "-fsanitize=${fcv_sanitizers} -fno-omit-frame-pointer -fno-sanitize-recover=undefined ")
+  string(PREPEND CMAKE_C_FLAGS "-fsanitize=${fcv_sanitizers} -fno-omit-frame-pointer -fno-sanitize-recover=undefined ")
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -140,4 +156,7 @@ if(FCV_BUILD_TESTS)
 endif()
 if(FCV_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
+endif()
+if(FCV_FUZZ)
+  include(fuzz/CMakeLists.txt)   # fuzz_<target> and fuzz_all, in build/<preset>/fuzz/bin
 endif()

@@ -1,6 +1,7 @@
-# libFuzzer targets (issue 14; fuzz/README.md). Included (not a subdirectory) only by the "fuzz" preset (fuzz/hook.cmake),
-# whose flags build every fcv library with -fsanitize=fuzzer-no-link,address,undefined; each
-# target links -fsanitize=fuzzer on top. One target per entry point that reads a file.
+# libFuzzer targets (issue 14; fuzz/README.md). Included (not a subdirectory) by the top-level
+# CMakeLists.txt with FCV_FUZZ (the "sanitize" preset), whose flags build every fcv library with
+# -fsanitize=fuzzer-no-link,address,undefined; each target links -fsanitize=fuzzer on top. One
+# target per entry point that reads a file.
 set(FCV_FUZZ_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(FCV_FUZZ_TARGETS "" CACHE INTERNAL "")
 

@@ -250,7 +250,15 @@ def scene_seeds():
         if isinstance(doc.get("dataset"), str) and doc["dataset"].startswith("flow:"):  # at most 2000 cells (scene.cpp)
             doc["dataset"] = re.sub(r"cells=[0-9]+", "cells=800", doc["dataset"])
         if tech == "flowfc" and isinstance(doc.get("grid"), int):
-            doc["grid"] = min(doc["grid"], 16)
+            doc["grid"] = min(doc["grid"], 12 if doc.get("mode") == "render" else 16)
+        if tech == "flowfc" and isinstance(doc.get("streamlines"), dict):  # part 2's line limits (scene.cpp)
+            lines = doc["streamlines"]
+            if doc.get("mode") == "trace":
+                lines["lattice"] = min(lines.get("lattice", 2), 2)
+            else:
+                lines["max_lines"] = min(lines.get("max_lines", 8), 4 if doc.get("mode") == "render" else 8)
+            if "max_length" in lines:
+                lines["max_length"] = min(lines["max_length"], 2)
         procedural = doc.get("process", {}).get("procedural") if isinstance(doc.get("process"), dict) else None
         if isinstance(procedural, dict):  # at most 64 sensors (scene.cpp)
             procedural["sensors"] = min(procedural.get("sensors", 16), 48)
@@ -274,6 +282,18 @@ def scene_seeds():
                                                      {"name": "l", "type": "lasso", "axes": ["pressure", "|velocity|"], "polygon": [[0, 0], [1, 0.2], [0.5, 1]]},
                                                      {"name": "r", "type": "range", "axis": "pressure", "range": [0.2, 0.6], "smooth": 10},
                                                      {"type": "or", "of": ["l", "r"]}]}}))
+    # part 2's modes with every mapping type and the render settings (scene.cpp renders them)
+    put("scene", "minimal_flowfc_render", dumps({"technique": "flowfc", "mode": "render", "dataset": "flow:cells=300,field=saddle,cell=hex", "grid": 12,
+                                                  "image": [32, 24], "brushes": {"brushes": [{"name": "p", "type": "range", "axis": "pressure", "range": [0.3, 0.7]}]},
+                                                  "streamlines": {"separation": 0.3, "max_lines": 4, "width": 2, "step": 0.05, "tolerance": 1e-5},
+                                                  "render": {"ambient": 0.2, "diffuse": 0.6, "specular": 0.3, "shininess": 12, "global": "mip"},
+                                                  "mappings": [{"type": "quintuplet", "attribute": "pressure", "mode": "intermediate-reference", "spacing": "proportional",
+                                                                "reference": 0.5, "difference": 0.2, "alpha_reference": 0.5},
+                                                               {"type": "doi-volume", "doi": "p", "hue": 40, "max_opacity": 0.1},
+                                                               {"type": "iso", "attribute": "temperature", "value": 0.4, "colour": [0.2, 0.6, 0.9]},
+                                                               {"type": "streamlines", "colour": "illuminated"}]}))
+    put("scene", "minimal_flowfc_trace_seeds", dumps({"technique": "flowfc", "mode": "trace", "dataset": "flow:cells=300,field=rotation", "grid": 10,
+                                                       "streamlines": {"seeds": [[0.5, 0.5, 0.5], [1.0, 0.3, 0.7]], "max_length": 2, "min_speed": 0.01}}))
     put("scene", "minimal_processvis", dumps({"technique": "processvis", "mode": "layout", "dataset": "plant:tanks=2,pumps=1",
                                                "process": {"procedural": {"sensors": 6, "group_size": 3, "duration": 20}}, "frames": 3,
                                                "rotate_deg_per_frame": 10, "lod": {"lens": {"x": 10, "y": 10, "radius": 30}}}))

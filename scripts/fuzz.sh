@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # libFuzzer pass over fcv's readers and parsers (issue 14; fuzz/README.md).
 # Usage: scripts/fuzz.sh [TARGET|all] [SECONDS]     (default: all, 10 seconds per target)
-# Configures and builds the "fuzz" preset (build/fuzz, clang-14, ASan + UBSan + libFuzzer), then
+# Configures the "sanitize" preset (build/sanitize: clang-14, ASan + UBSan + libFuzzer coverage on
+# every library; the sanitizer tests are built from the same libraries), builds the targets, then
 # runs each target for SECONDS with its committed seeds (fuzz/corpus/TARGET, read only) and its
-# dictionary; new inputs go to build/fuzz/corpus/TARGET, crash/timeout/oom/leak inputs to
-# build/fuzz/artifacts/TARGET/, the log to build/fuzz/logs/TARGET.log. Prints execs/s, coverage
-# (cov, ft) and the verdict per target; exits 1 if any target found a crash.
-# Environment: FCV_FUZZ_JOBS (build jobs, default nproc), FCV_FUZZ_NICE (niceness of the runs,
+# dictionary; new inputs go to build/sanitize/fuzz/corpus/TARGET, crash/timeout/oom/leak inputs to
+# build/sanitize/fuzz/artifacts/TARGET/, the log to build/sanitize/fuzz/logs/TARGET.log. Prints
+# execs/s, coverage (cov, ft) and the verdict per target; exits 1 if any target found a crash.
+# Environment: FCV_FUZZ_BUILD_DIR (another build folder of that preset, default build/sanitize),
+# FCV_FUZZ_JOBS (build jobs, default nproc), FCV_FUZZ_NICE (niceness of the runs,
 # default 0), FCV_FUZZ_NO_BUILD=1 (use the built targets), FCV_FUZZ_ARGS (extra libFuzzer flags),
 # FCV_FUZZ_KNOWN_OPEN ("target ..." whose findings are open and recorded in
 # reports/reliability.md: still run and reported, but they do not fail the exit status; default none).
@@ -20,15 +22,17 @@ if [ "$which" = all ]; then targets=("${all_targets[@]}"); else targets=("$which
 for t in "${targets[@]}"; do
   [ -f "fuzz/targets/$t.cpp" ] || { echo "fuzz.sh: no target '$t' (fuzz/targets/*.cpp: ${all_targets[*]})" >&2; exit 2; }
 done
-# Per-target libFuzzer flags. Leaks inside VTK 9.1 that fcv cannot free (reports/reliability.md):
-# vtk_legacy: the legacy reader leaks its vtkCellArray on some malformed CELLS/CELL_TYPES sections
-# (vtkDataReader::ReadCells from vtkUnstructuredGridReader::ReadMeshSimple); vtk_xml: a compressed
-# block header claiming 2^56 blocks makes VTK's std::vector throw length_error through Update(),
-# which fcv turns into an InputError, but VTK's objects on the unwound frames are lost. These two
-# targets run without leak detection; crashes, other exceptions and the limits still count.
-flags_of() {
+# Leaks inside VTK 9.1 that fcv cannot free (reports/reliability.md): vtk_legacy: the legacy reader
+# leaks its vtkCellArray on some malformed CELLS/CELL_TYPES sections (vtkDataReader::ReadCells from
+# vtkUnstructuredGridReader::ReadMeshSimple) and other objects at exit; vtk_xml: VTK's objects on the
+# frames an exception unwinds through Update(), and array iterators; exodus: 90 bytes in
+# vtkExodusIIReaderPrivate::RequestInformation on a header-valid file that fcv then rejects. These
+# three targets run without leak detection (libFuzzer's per-input check and LeakSanitizer's at
+# exit); crashes, other exceptions and the limits still count.
+leaks_of() {
   case "$1" in
-    vtk_legacy | vtk_xml) echo "-detect_leaks=0" ;;
+    vtk_legacy | vtk_xml | exodus) echo 0 ;;
+    *) echo 1 ;;
   esac
 }
 dict_of() {
@@ -38,16 +42,17 @@ dict_of() {
   esac
 }
 
-out=build/fuzz
+build=${FCV_FUZZ_BUILD_DIR:-build/sanitize}
+out=$build/fuzz
 if ! command -v clang++-14 >/dev/null || ! ls /usr/lib/llvm-14/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
   echo "fuzz.sh: needs clang-14 and libFuzzer: apt-get install clang-14 libclang-rt-14-dev" >&2
   exit 2
 fi
 if [ "${FCV_FUZZ_NO_BUILD:-0}" != 1 ]; then
-  cmake --preset fuzz -G Ninja >/dev/null
+  cmake --preset sanitize -B "$build" -G Ninja >/dev/null
   build_targets=()
   for t in "${targets[@]}"; do build_targets+=(--target "fuzz_$t"); done
-  cmake --build "$out" -j "${FCV_FUZZ_JOBS:-$(nproc)}" "${build_targets[@]}"
+  cmake --build "$build" -j "${FCV_FUZZ_JOBS:-$(nproc)}" "${build_targets[@]}"
 fi
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0:handle_abort=1}"
@@ -62,9 +67,9 @@ for t in "${targets[@]}"; do
   [ -f "$dict" ] && dict_arg=(-dict="$dict")
   rc=0
   # shellcheck disable=SC2086
-  nice -n "${FCV_FUZZ_NICE:-0}" "$out/fuzz/bin/fuzz_$t" "$out/corpus/$t" "fuzz/corpus/$t" "${dict_arg[@]}" \
+  ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=$(leaks_of "$t")" nice -n "${FCV_FUZZ_NICE:-0}" "$out/bin/fuzz_$t" "$out/corpus/$t" "fuzz/corpus/$t" "${dict_arg[@]}" \
     -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$out/artifacts/$t/" $(flags_of "$t") ${FCV_FUZZ_ARGS:-} >"$log" 2>&1 || rc=$?
+    -artifact_prefix="$out/artifacts/$t/" -detect_leaks="$(leaks_of "$t")" ${FCV_FUZZ_ARGS:-} >"$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1 | cut -d' ' -f2 || true)

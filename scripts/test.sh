@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite: installs the Debian packages, builds Release and runs every test, then
-# builds the ASan+UBSan configuration and runs the core, reader, two-level, RBF (OpenCL host
-# included), parcoords, sdof, flowfc, processvis, harness and conformance tests under it (CMakePresets.json "sanitize"
-# leaves out the slowest cases and the VTK peers' child processes).
+# builds the ASan+UBSan configuration (clang 14) and runs the core, reader, two-level, RBF (OpenCL
+# host included), parcoords, sdof, flowfc, processvis, harness and conformance tests under it
+# (CMakePresets.json "sanitize" leaves out the slowest cases and the VTK peers' child processes),
+# then runs every fuzz target of that build for a few seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # The browser peer (chromium, ~2 minutes to install) is left out of the test run unless asked
@@ -17,15 +18,14 @@ if [ "${FCV_SKIP_SANITIZE:-0}" != 1 ]; then
   ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset sanitize
 fi
 
-# ---- short fuzz pass (issue 14, fuzz/README.md), with FCV_FUZZ=1: every libFuzzer target of the
-# "fuzz" preset for FCV_FUZZ_SECONDS (default 5) seconds over its committed corpus, which includes
-# the regression inputs of fixed findings; any crash fails the run, except in the targets of
-# FCV_FUZZ_KNOWN_OPEN: by default the four whose open findings are inside VTK 9.1 / netCDF
-# (reports/reliability.md "Open"): they still run and print their result. Needs clang-14 and
-# libclang-rt-14-dev. Off by default: its instrumented clang build of every fcv library takes
-# ~8 minutes on 2 cores and would take the whole run past 30 minutes (measured on a clean
-# clone: reports/reliability.md "CI cost"); every fixed finding also has a GoogleTest
-# (tests/*/fuzz_regressions_test.cpp) that the Release and sanitizer runs above execute.
-if [ "${FCV_FUZZ:-0}" = 1 ]; then
-  FCV_FUZZ_KNOWN_OPEN="${FCV_FUZZ_KNOWN_OPEN-exodus metaimage vtk_legacy vtk_xml}" bash scripts/fuzz.sh all "${FCV_FUZZ_SECONDS:-5}"
+# ---- short fuzz pass (issue 14, fuzz/README.md): every libFuzzer target, built in the same
+# instrumented build folder from the libraries the sanitizer tests above used (only the targets'
+# own sources compile here), for FCV_FUZZ_SECONDS (default 5) seconds over its committed corpus,
+# which includes the regression inputs of fixed findings; any crash, sanitizer report, leak,
+# hang over 1 s or allocation over 2 GiB fails the run, except in the targets of
+# FCV_FUZZ_KNOWN_OPEN: by default the four whose open findings are inside VTK 9.1's readers
+# (reports/reliability.md "Open"): they still run and print their result. FCV_FUZZ=0 leaves the
+# pass out.
+if [ "${FCV_SKIP_SANITIZE:-0}" != 1 ] && [ "${FCV_FUZZ:-1}" = 1 ]; then
+  FCV_FUZZ_KNOWN_OPEN="${FCV_FUZZ_KNOWN_OPEN-metaimage vtk_legacy vtk_xml exodus}" bash scripts/fuzz.sh all "${FCV_FUZZ_SECONDS:-5}"
 fi

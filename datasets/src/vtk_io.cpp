@@ -8,6 +8,7 @@
 #include "core/files.h"
 #include "core/text.h"
 #include "datasets/readers.h"
+#include "datasets/src/netcdf_header.h"
 #include "datasets/vtk_mesh.h"
 
 #include <vtkAOSDataArrayTemplate.h>
@@ -57,7 +58,11 @@
 #include <vtkZLibDataCompressor.h>
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -293,23 +298,59 @@ bool is_supported_cell(int vtk_type) {
   }
 }
 
+// VTK 9.1's XML readers hand over cell lists as the file gives them: offsets that do not match
+// the connectivity, or cells too small for their kind, crash vtkPolyData::GetCellType (its
+// BuildCells; fuzz/corpus/vtk_xml/reg-polys-offsets-short, reg-polys-ids-beyond-points). Checked
+// before any cell is asked for.
+void check_cell_arrays(vtkDataSet* data, const std::string& where) {
+  // `min_points`: what vtkPolyData::BuildCells accepts per cell (a polygon of fewer than 3
+  // points leaves it without a cell map: "Invalid cell size for polys")
+  auto check = [&](vtkCellArray* cells, const char* name, vtkIdType min_points) {
+    if (!cells || cells->GetNumberOfCells() == 0) return;
+    if (!cells->IsValid())
+      fail_input(where, std::string(name) + ": the cell offsets do not match the connectivity (expected increasing offsets from 0 to its " +
+                            std::to_string(cells->GetNumberOfConnectivityIds()) + " point ids)");
+    for (vtkIdType c = 0; c < cells->GetNumberOfCells(); ++c)
+      if (cells->GetCellSize(c) < min_points)
+        fail_input(where, std::string(name) + ": cell " + std::to_string(c) + " has " + std::to_string(cells->GetCellSize(c)) +
+                              " points, expected at least " + std::to_string(min_points));
+  };  // (point ids beyond the points are Mesh::validate's: it names the cell)
+  if (auto* pd = vtkPolyData::SafeDownCast(data)) {
+    check(pd->GetVerts(), "Verts", 1);
+    check(pd->GetLines(), "Lines", 2);
+    check(pd->GetPolys(), "Polys", 3);
+    check(pd->GetStrips(), "Strips", 3);
+  } else if (auto* ug = vtkUnstructuredGrid::SafeDownCast(data)) {
+    check(ug->GetCells(), "Cells", 1);
+    const vtkIdType cells = ug->GetCells() ? ug->GetCells()->GetNumberOfCells() : 0;
+    const vtkIdType types = ug->GetCellTypesArray() ? ug->GetCellTypesArray()->GetNumberOfTuples() : 0;
+    if (cells != types) fail_input(where, "Cells: " + std::to_string(cells) + " cells but " + std::to_string(types) + " cell types");
+  }
+}
+
 Mesh dataset_to_mesh(vtkDataSet* data, const fs::path& file) {
   const std::string where = file.string();
   Mesh mesh;
   mesh.name = file.stem().string();
+  int dims[3] = {0, 0, 0};
+  if (auto* sg = vtkStructuredGrid::SafeDownCast(data)) sg->GetDimensions(dims);
+  else if (auto* rg = vtkRectilinearGrid::SafeDownCast(data)) rg->GetDimensions(dims);
   const vtkIdType n_points = data->GetNumberOfPoints();
+  // an extent whose end is before its start (WholeExtent="5 1 ..."; fuzz/corpus/vtk_xml/reg-inverted-extent)
+  // gives negative sizes, and a negative count would reach std::vector::resize
+  if (n_points < 0 || dims[0] < 0 || dims[1] < 0 || dims[2] < 0)
+    fail_input(where, "the grid's extent gives dimensions " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" +
+                          std::to_string(dims[2]) + " (" + std::to_string(n_points) + " points), expected sizes >= 0 (an extent's end before its start?)");
   mesh.points.resize(std::size_t(n_points));
   for (vtkIdType i = 0; i < n_points; ++i) {
     double p[3];
     data->GetPoint(i, p);
     mesh.points[std::size_t(i)] = Eigen::Vector3d(p[0], p[1], p[2]);
   }
-  int dims[3] = {0, 0, 0};
-  if (auto* sg = vtkStructuredGrid::SafeDownCast(data)) sg->GetDimensions(dims);
-  else if (auto* rg = vtkRectilinearGrid::SafeDownCast(data)) rg->GetDimensions(dims);
   if (dims[0] > 0) {
     mesh.structured_dims = {dims[0], dims[1], dims[2]};
   } else {
+    check_cell_arrays(data, where);
     const vtkIdType n_cells = data->GetNumberOfCells();
     vtkNew<vtkIdList> ids;
     mesh.cell_types.reserve(std::size_t(n_cells));
@@ -343,6 +384,7 @@ Data dataset_to_data(vtkDataObject* object, VoxelKind kind, const fs::path& file
 // without complaint (and prints to std::cerr, out of reach of an observer).
 struct MetaHeader {
   std::map<std::string, std::pair<std::string, int>> fields;  // key -> value, line
+  std::uint64_t data_offset = 0;                              // the byte after the ElementDataFile line (.mha: the data)
 };
 
 MetaHeader read_meta_header(const fs::path& path) {
@@ -354,19 +396,92 @@ MetaHeader read_meta_header(const fs::path& path) {
   while (std::getline(in, line)) {
     ++line_no;
     const auto eq = line.find('=');
-    if (eq == std::string::npos) continue;
+    if (eq == std::string::npos) {
+      // MetaIO reads a key's value on from there (it took "ElementDataFile" + newline + the next
+      // line for a file name, opened nothing and leaked its stream; fuzz/corpus/metaimage/reg-key-without-value)
+      if (trim(line).empty()) continue;
+      fail_input(path.string(), "line " + std::to_string(line_no) + ": '" + trim(line).substr(0, 40) + "' has no '=' (expected 'Key = value')");
+    }
     const std::string key = trim(line.substr(0, eq));
     h.fields[key] = {trim(line.substr(eq + 1)), line_no};
-    if (key == "ElementDataFile") break;  // the last field; binary data may follow (.mha)
+    if (key == "ElementDataFile") {  // the last field; binary data may follow (.mha)
+      const std::streamoff after = in.tellg();
+      h.data_offset = after < 0 ? fs::file_size(path) : std::uint64_t(after);
+      break;
+    }
   }
   return h;
 }
 
-// What check_meta_header found: the zlib-compressed data file that fcv decompresses itself.
+// What check_meta_header found: the zlib-compressed data that fcv decompresses itself.
 struct MetaCompressed {
-  fs::path data_file;  // empty: VTK reads the data as they are
+  fs::path data_file;            // empty: VTK reads the data as they are
+  std::uint64_t data_offset = 0;  // where the stream starts in it (LOCAL: after the header)
   bool big_endian = false;
 };
+
+// A MetaIO boolean (metaObject.cxx / metaImage.cxx M_Read): true when it starts with T, t or 1.
+bool meta_true(const std::string& value) { return !value.empty() && (value[0] == 'T' || value[0] == 't' || value[0] == '1'); }
+
+// A MetaImage file name pattern ("name%03d.raw min max step"): its first word holds exactly one
+// printf conversion of an int (%d, %i, %u, %o, %x, %X, with flags and a width), "%%" aside.
+bool meta_pattern_is_one_integer(const std::string& name) {
+  const std::string pattern = name.substr(0, name.find_first_of(" \t"));
+  int conversions = 0;
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] != '%') continue;
+    if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    while (j < pattern.size() && std::strchr("-+ #0", pattern[j])) ++j;
+    while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) ++j;
+    if (j >= pattern.size() || !std::strchr("diuoxX", pattern[j])) return false;
+    ++conversions;
+    i = j;
+  }
+  return conversions == 1;
+}
+
+// ElementDataFile = LIST [d]: one slice file per line after the header, each of the first d axes'
+// voxels (d: the second word, else NDims - 1), as MetaIO 9.1 reads them (metaImage.cxx
+// ReadStream): an empty line makes it read before the name's first character (a SEGV found by
+// fuzz/targets/metaimage, fuzz/corpus/metaimage/reg-list-empty-line), and a missing or short
+// slice file leaves zeros. Each slice file must exist and hold exactly its voxels.
+void check_meta_list(const fs::path& path, const MetaHeader& h, const std::string& name, int line, const std::array<std::uint64_t, 3>& sizes,
+                     std::uint64_t voxel_bytes) {
+  const std::string where = "field 'ElementDataFile' (line " + std::to_string(line) + ", '" + name + "')";
+  std::istringstream words(name);
+  std::string list_word, dim_word;
+  words >> list_word >> dim_word;
+  int slice_dims = dim_word.empty() ? 0 : int(std::atof(dim_word.c_str()));
+  if (slice_dims <= 0 || slice_dims > 3) slice_dims = 2;  // MetaIO: 0 or more than NDims means NDims - 1 (NDims is 3 here)
+  std::uint64_t files = 1, slice_voxels = 1;
+  for (int a = 0; a < 3; ++a) (a < slice_dims ? slice_voxels : files) *= sizes[std::size_t(a)];
+  const std::string text = read_text_file(path);
+  std::istringstream lines(text.substr(std::min<std::size_t>(text.size(), h.data_offset)));
+  std::uint64_t named = 0;
+  for (std::string s; named < files && !lines.eof(); ) {
+    std::getline(lines, s);
+    if (lines.eof()) break;  // MetaIO skips a last line without its newline
+    const std::string slice = "slice " + std::to_string(named) + " of " + std::to_string(files);
+    if (s.empty()) fail_input(path.string(), where + ": " + slice + " has an empty file name (expected one slice file name per line)");
+    while (s.size() > 1 && (std::isspace(static_cast<unsigned char>(s.back())) || !std::isprint(static_cast<unsigned char>(s.back())))) s.pop_back();
+    const fs::path file = fs::path(s).is_absolute() ? fs::path(s) : path.parent_path() / s;
+    std::error_code error;
+    if (!fs::is_regular_file(file, error))
+      fail_input(path.string(), where + ": " + slice + ": '" + file.string() + "' is no regular file");
+    if (fs::file_size(file) != slice_voxels * voxel_bytes)
+      fail_input(file.string() + " (" + slice + " of " + path.string() + ")",
+                 "has " + std::to_string(fs::file_size(file)) + " bytes, its " + std::to_string(slice_voxels) + " voxels need exactly " +
+                     std::to_string(slice_voxels * voxel_bytes));
+    ++named;
+  }
+  if (named < files)
+    fail_input(path.string(), where + ": names " + std::to_string(named) + " slice files, DimSize needs " + std::to_string(files) +
+                                  " (one per line, each line ending in a newline)");
+}
 
 MetaCompressed check_meta_header(const fs::path& path) {
   const MetaHeader h = read_meta_header(path);
@@ -383,7 +498,9 @@ MetaCompressed check_meta_header(const fs::path& path) {
   std::istringstream ds(dim_size->first);
   std::uint64_t voxels = 1;
   int n_dims = 0;
+  std::array<std::uint64_t, 3> sizes{};
   for (long long d; ds >> d; ++n_dims) {
+    if (n_dims < 3) sizes[std::size_t(n_dims)] = std::uint64_t(std::max(d, 0LL));
     if (d <= 0)
       fail_input(path.string(), "field 'DimSize' (line " + std::to_string(dim_size->second) + "): size " + std::to_string(n_dims) + " is " +
                                     std::to_string(d) + ", expected a positive integer");
@@ -392,6 +509,13 @@ MetaCompressed check_meta_header(const fs::path& path) {
   }
   if (n_dims != 3)
     fail_input(path.string(), "field 'DimSize' (line " + std::to_string(dim_size->second) + "): expected 3 sizes, found " + std::to_string(n_dims));
+  // MetaIO sizes its per-axis fields by NDims before reading them (NDims = -3 kept its header
+  // parser busy for over a second; fuzz/corpus/metaimage/reg-ndims-negative)
+  const auto* n_dims_field = field("NDims");
+  if (!n_dims_field) fail_input(path.string(), "field 'NDims' is missing (expected NDims = 3)");
+  if (std::atof(n_dims_field->first.c_str()) != 3)
+    fail_input(path.string(), "field 'NDims' (line " + std::to_string(n_dims_field->second) + "): '" + n_dims_field->first.substr(0, 20) +
+                                  "', expected 3 (a 3-D volume)");
   static const std::map<std::string, int> type_bytes = {
       {"MET_UCHAR", 1}, {"MET_CHAR", 1}, {"MET_USHORT", 2}, {"MET_SHORT", 2}, {"MET_UINT", 4},
       {"MET_INT", 4}, {"MET_FLOAT", 4}, {"MET_DOUBLE", 8}};
@@ -408,7 +532,33 @@ MetaCompressed check_meta_header(const fs::path& path) {
     fail_input(path.string(), "field 'DimSize' (line " + std::to_string(dim_size->second) + "): " + std::to_string(voxels) +
                                   " voxels need more than this machine's memory of " + std::to_string(physical_memory_bytes()) + " bytes");
   const std::string& name = data_file->first;
-  if (name == "LOCAL" || name.rfind("LIST", 0) == 0 || name.find('%') != std::string::npos) return {};
+  const auto* compressed_field = field("CompressedData");
+  const bool compressed = compressed_field && meta_true(compressed_field->first);
+  // Compressed data are decompressed by fcv, never by MetaIO (read_metaimage): MetaIO inflated a
+  // fuzzed stream for over a second (fuzz/targets/metaimage) and reads only CompressedDataSize bytes.
+  MetaCompressed out;
+  // ElementByteOrderMSB, then BinaryDataByteOrderMSB (MetaIO reads them in this order; the last one counts)
+  for (const char* key : {"ElementByteOrderMSB", "BinaryDataByteOrderMSB"})
+    if (const auto* msb = field(key)) out.big_endian = meta_true(msb->first);
+  if (name.find('%') != std::string::npos && name.rfind("LIST", 0) != 0 && !meta_pattern_is_one_integer(name))
+    // MetaIO formats the pattern with snprintf and one int (metaImage.cxx ReadStream): "%s" or
+    // "%n" read or write through that int (a SEGV found by fuzz/targets/metaimage,
+    // fuzz/corpus/metaimage/reg-pattern-format)
+    fail_input(path.string(), "field 'ElementDataFile' (line " + std::to_string(data_file->second) + "): the file name pattern '" + name.substr(0, 60) +
+                                  "' must hold exactly one integer conversion (such as %03d; %% for a percent sign)");
+  if (name.rfind("LIST", 0) == 0 && !compressed) {
+    check_meta_list(path, h, name, data_file->second, sizes, std::uint64_t(tb->second) * std::uint64_t(channels));
+    return {};
+  }
+  if (name == "LOCAL" || name.rfind("LIST", 0) == 0 || name.find('%') != std::string::npos) {
+    if (!compressed) return {};
+    if (name != "LOCAL")
+      fail_input(path.string(), "field 'ElementDataFile' (line " + std::to_string(data_file->second) + "): '" + name +
+                                    "' with CompressedData: compressed data in a list or pattern of files is not supported (expected one data file or LOCAL)");
+    out.data_file = path;
+    out.data_offset = h.data_offset;
+    return out;
+  }
   const fs::path raw = fs::path(name).is_absolute() ? fs::path(name) : path.parent_path() / name;
   std::error_code exists_error;
   if (!fs::exists(raw, exists_error))
@@ -417,12 +567,8 @@ MetaCompressed check_meta_header(const fs::path& path) {
   if (!fs::is_regular_file(raw))  // "ElementDataFile =" (the folder) or a device: fs::file_size would throw filesystem_error
     fail_input(path.string(), "field 'ElementDataFile' (line " + std::to_string(data_file->second) + "): data file '" + raw.string() +
                                   "' is not a regular file");
-  const auto* compressed = field("CompressedData");
-  if (compressed && (compressed->first == "True" || compressed->first == "true")) {
-    MetaCompressed out;
+  if (compressed) {
     out.data_file = raw;
-    for (const char* key : {"BinaryDataByteOrderMSB", "ElementByteOrderMSB"})
-      if (const auto* msb = field(key)) out.big_endian = msb->first == "True" || msb->first == "true";
     return out;
   }
   std::uint64_t skip = 0;
@@ -440,13 +586,16 @@ MetaCompressed check_meta_header(const fs::path& path) {
   return {};
 }
 
-// Decompresses a MetaImage zlib data file over the samples VTK read. VTK's MetaIO reads only
-// CompressedDataSize bytes of the stream and leaves the remaining voxels as they were: the
-// bundled frog's header says 260020 for a 262087-byte stream, which lost its last 3% of voxels.
-// Here the whole file is decompressed and must give exactly DimSize × ElementType bytes.
+// Decompresses a MetaImage zlib stream (the data file, or an .mha's data after its header) into
+// the samples of `array`. VTK's MetaIO would read only CompressedDataSize bytes of the stream and
+// leave the remaining voxels as they were: the bundled frog's header says 260020 for a
+// 262087-byte stream, which lost its last 3% of voxels. Here the whole stream is decompressed and
+// must give exactly DimSize × ElementType bytes.
 void decompress_meta_data(const MetaCompressed& compressed, vtkDataArray* array, const fs::path& header) {
-  const std::string where = compressed.data_file.string() + " (data file of " + header.string() + ")";
-  const std::string stream = read_text_file(compressed.data_file);
+  const std::string where = compressed.data_file == header ? header.string() + " (its data after the header)"
+                                                           : compressed.data_file.string() + " (data file of " + header.string() + ")";
+  const std::string file = read_text_file(compressed.data_file);
+  const std::string stream = file.substr(std::min<std::size_t>(file.size(), compressed.data_offset));
   const std::size_t need = std::size_t(array->GetNumberOfValues()) * std::size_t(array->GetDataTypeSize());
   vtkNew<vtkZLibDataCompressor> zlib;
   VtkErrors errors(zlib);
@@ -544,6 +693,501 @@ void check_legacy_counts(const fs::path& path) {
   }
 }
 
+// Legacy VTK: the sections VTK 9.1's dataset readers read into a crash (fuzz/targets/vtk_legacy;
+// VTK 9.1.0's IO/Legacy sources). In the geometry part of a file (before POINT_DATA / CELL_DATA):
+//  - vtkPolyDataReader reads a cell list of a file before version 5 (VERTICES, LINES, POLYGONS or
+//    TRIANGLE_STRIPS "ncells size", then `size` ints); when the ints are not all there it closes
+//    the file and carries on reading from the closed (null) stream, a SEGV in ReadString
+//    (ReadMeshSimple's readCellArray returns true after the failure; "return false" upstream since
+//    VTK commit 79c8b833, 2022);
+//  - every dataset reader calls Delete() on what ReadFieldData returned for a FIELD section, null
+//    when the header or an array cannot be read (a null read; vtkStructuredGridReader's
+//    information pass does so for every word of the file that starts with "field");
+//  - vtkCellArray::ImportLegacyFormat walks a legacy cell list by its point counts, past the list's
+//    end when a count is larger than what is left (the unstructured-grid reader's ASCII
+//    ReadCellsLegacy writes past its buffer the same way); a negative count gives decreasing offsets;
+//  - an array (POINTS, coordinates, a FIELD array) anywhere in a line escapes check_legacy_counts,
+//    which reads counts at the start of a line only: its count is checked here.
+// LegacyReplay reads the file as the 9.1 reader does, with the same istream operations on the same
+// bytes (vtkDataReader's ReadLine, ReadString, Read, Peek and ReadArray), and throws an InputError
+// where VTK would go wrong. Where VTK reports an error and stops reading (fcv rejects the file then
+// anyway), or reaches what the replay does not model (string and variant arrays, an INFORMATION
+// block of array metadata, version-5 cell arrays, BLANKING), the replay stops and leaves the rest to VTK.
+class LegacyReplay {
+ public:
+  LegacyReplay(const fs::path& path, const std::string& text)
+      : path_(path), text_(text), is_(text), max_values_(std::uint64_t(text.size()) * 8 + 64),
+        why_("a file of " + std::to_string(text.size()) + " bytes holds") {
+    is_.imbue(std::locale::classic());  // vtkDataReader::OpenVTKFile sets the classic locale
+  }
+
+  void run() {
+    std::string dataset;
+    // vtkStructuredGridReader::ReadMetaDataSimple (the information pass) first, then the reader's ReadMeshSimple
+    if (header(dataset) && starts(dataset, "structured_grid")) {
+      try {
+        structured_grid_information();
+      } catch (const Ends&) {
+      }
+    }
+    is_.clear();
+    is_.seekg(0);
+    if (!header(dataset)) return;
+    try {
+      if (starts(dataset, "polydata")) geometry(Reader::PolyData);
+      else if (starts(dataset, "structured_points")) geometry(Reader::StructuredPoints);
+      else if (starts(dataset, "structured_grid")) geometry(Reader::StructuredGrid);
+      else if (starts(dataset, "rectilinear_grid")) geometry(Reader::RectilinearGrid);
+      else if (starts(dataset, "unstructured_grid")) unstructured_grid();
+    } catch (const Ends&) {
+    }
+  }
+
+ private:
+  struct Ends {};  // VTK stops reading here, or the replay cannot follow it further
+  enum class Reader { PolyData, StructuredPoints, StructuredGrid, RectilinearGrid };
+
+  static std::string lower(std::string s) {
+    for (auto& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  }
+  // strncmp(LowerCase(word), key, strlen(key)) == 0, as the readers compare their keywords
+  static bool starts(const std::string& word, const char* key) { return lower(word).rfind(key, 0) == 0; }
+
+  // ---- vtkDataReader's primitive reads
+  bool read_line(std::string& out) {  // ReadLine: a line of at most 255 characters, the rest skipped
+    char line[256] = {};
+    is_.getline(line, 256);
+    if (is_.fail()) {
+      if (is_.eof()) return false;
+      if (is_.gcount() == 255) {
+        is_.clear();
+        is_.ignore(std::numeric_limits<int>::max(), '\n');
+      }
+    }
+    out = line;
+    if (!out.empty() && out.back() == '\r') out.pop_back();
+    return true;
+  }
+  bool read_string(std::string& out) {  // ReadString: one word of at most 255 characters
+    char word[256] = {};
+    is_.width(256);
+    is_ >> word;
+    if (is_.fail()) return false;
+    out = word;
+    return true;
+  }
+  template <typename T>
+  bool read(T& value) {  // Read(T*)
+    is_ >> value;
+    return !is_.fail();
+  }
+  std::size_t peek(char* buffer, std::size_t n) {  // Peek
+    is_.read(buffer, std::streamsize(n));
+    const std::streamsize got = is_.gcount();
+    if (!is_) is_.clear();
+    is_.seekg(-got, std::ios_base::cur);
+    return std::size_t(got);
+  }
+  // Where the next word starts (for messages).
+  std::size_t next_word_at() {
+    const std::streamoff p = is_.tellg();
+    return p < 0 ? text_.size() : std::min(text_.size(), text_.find_first_not_of(" \t\n\v\f\r", std::size_t(p)));
+  }
+  [[noreturn]] void fail(std::size_t at, const std::string& what) const {
+    const auto line = 1 + std::count(text_.begin(), text_.begin() + std::ptrdiff_t(std::min(at, text_.size())), '\n');
+    fail_input(path_.string(), "line " + std::to_string(line) + ": " + what);
+  }
+  void claim(std::size_t at, const std::string& what, std::uint64_t values) const {
+    const auto line = 1 + std::count(text_.begin(), text_.begin() + std::ptrdiff_t(std::min(at, text_.size())), '\n');
+    check_claim(path_, "line " + std::to_string(line), what, values, max_values_, why_);
+  }
+  // Binary data: after the rest of the line, `bytes` raw bytes; false (at the end of the file, the
+  // stream failed) if fewer are left, as istream::read leaves it.
+  bool skip_binary(std::uint64_t bytes) {
+    const std::streamoff p = is_.tellg();
+    if (p < 0) return false;
+    if (bytes > text_.size() - std::size_t(p)) {
+      is_.seekg(0, std::ios_base::end);
+      is_.setstate(std::ios_base::eofbit | std::ios_base::failbit);
+      return false;
+    }
+    is_.seekg(std::streamoff(bytes), std::ios_base::cur);
+    return true;
+  }
+  void skip_rest_of_line() {  // "suck up newline" before binary data
+    char line[256];
+    is_.getline(line, 256);
+  }
+
+  // ---- vtkDataReader::ReadHeader, then the DATASET line: the data set's type word
+  bool header(std::string& dataset) {
+    std::string line, word;
+    if (!read_line(line) || line.rfind("# vtk DataFile Version", 0) != 0) return false;
+    if (std::sscanf(line.c_str() + 22, "%d.%d", &major_, &minor_) != 2) major_ = 0;
+    if (!read_line(line) || !read_string(word)) return false;  // the title, then ASCII or BINARY
+    if (starts(word, "ascii")) binary_ = false;
+    else if (starts(word, "binary")) binary_ = true;
+    else return false;
+    return read_string(word) && starts(word, "dataset") && read_string(dataset);
+  }
+
+  // ---- vtkDataReader::ReadArray: "" if VTK gets an array, else why it returns none.
+  enum class Ascii { Id, Int, Short, UShort, UInt, Long, ULong, LongLong, ULongLong, Float, Double };
+  struct ArrayType {
+    const char* name;
+    bool exact;   // strcmp, else a prefix (strncmp)
+    Ascii ascii;  // the C++ type an ASCII value is read as
+    int bytes;    // binary bytes per value (0: bits)
+  };
+  bool read_ascii(Ascii kind) {
+    switch (kind) {
+      case Ascii::Id: { long long v; return read(v); }
+      case Ascii::Int: { int v; return read(v); }
+      case Ascii::Short: { short v; return read(v); }
+      case Ascii::UShort: { unsigned short v; return read(v); }
+      case Ascii::UInt: { unsigned v; return read(v); }
+      case Ascii::Long: { long v; return read(v); }
+      case Ascii::ULong: { unsigned long v; return read(v); }
+      case Ascii::LongLong: { long long v; return read(v); }
+      case Ascii::ULongLong: { unsigned long long v; return read(v); }
+      case Ascii::Float: { float v; return read(v); }
+      case Ascii::Double: { double v; return read(v); }
+    }
+    return false;
+  }
+  std::string array(const std::string& type_word, long long tuples, long long components, std::size_t at, const std::string& what) {
+    static constexpr ArrayType types[] = {
+        {"bit", false, Ascii::Id, 0},           {"char", true, Ascii::Int, 1},           {"signed_char", true, Ascii::Int, 1},
+        {"unsigned_char", false, Ascii::Int, 1}, {"short", false, Ascii::Short, 2},        {"unsigned_short", false, Ascii::UShort, 2},
+        {"vtkidtype", false, Ascii::Int, 4},     {"int", false, Ascii::Int, 4},            {"unsigned_int", false, Ascii::UInt, 4},
+        {"long", false, Ascii::Long, 8},         {"unsigned_long", false, Ascii::ULong, 8}, {"vtktypeint64", false, Ascii::LongLong, 8},
+        {"vtktypeuint64", false, Ascii::ULongLong, 8}, {"float", false, Ascii::Float, 4}, {"double", false, Ascii::Double, 8}};
+    const std::string type = lower(type_word);
+    const ArrayType* t = nullptr;
+    for (const auto& candidate : types)
+      if (candidate.exact ? type == candidate.name : type.rfind(candidate.name, 0) == 0) {
+        t = &candidate;
+        break;
+      }
+    if (!t) {
+      if (starts(type, "string") || starts(type, "utf8_string") || starts(type, "variant")) throw Ends{};
+      return "type '" + type_word + "' is not one VTK reads (bit, char, unsigned_char, short, unsigned_short, int, unsigned_int, long, "
+             "unsigned_long, vtkIdType, vtktypeint64, vtktypeuint64, float or double)";
+    }
+    const bool empty = tuples == 0 || components == 0;
+    const std::uint64_t values = empty || tuples < 0 || components < 0 ? 0 : saturating_mul(std::uint64_t(tuples), std::uint64_t(components));
+    if (!empty && (tuples < 0 || components < 0))
+      fail(at, what + ": " + std::to_string(tuples) + " tuples of " + std::to_string(components) + " components, expected counts >= 0");
+    if (!empty) claim(at, what, values);  // VTK allocates them first
+    if (t->bytes == 0) {  // bits: eight to a byte when binary, one integer each when ASCII
+      if (!empty) {
+        if (binary_) {
+          skip_rest_of_line();
+          if (!skip_binary(values / 8 + (values % 8 != 0)))
+            return "a bit array of " + std::to_string(values) + " values, more than the bytes left in the file";
+        } else {
+          for (std::uint64_t i = 0; i < values; ++i)
+            if (!read_ascii(t->ascii)) return "a bit array of " + std::to_string(values) + " values has only " + std::to_string(i);
+        }
+      }
+    } else if (binary_) {
+      if (!empty) {  // vtkReadBinaryData: a short read is a warning, the array stays
+        skip_rest_of_line();
+        skip_binary(saturating_mul(values, std::uint64_t(t->bytes)));
+      }
+    } else {
+      for (std::uint64_t i = 0; i < values && read_ascii(t->ascii); ++i) {  // vtkReadASCIIData: a short read is a warning
+      }
+    }
+    after_array(components);
+    return "";
+  }
+  // The end of ReadArray: blank lines, then an optional METADATA block (COMPONENT_NAMES, INFORMATION).
+  void after_array(long long components) {
+    char buffer[256];
+    bool ready = false, fresh = false;
+    std::size_t got = peek(buffer, 256);
+    do {
+      fresh = false;
+      for (std::size_t i = 0; i < got; ++i) {
+        if (buffer[i] == ' ' || buffer[i] == '\r') continue;
+        if (buffer[i] == '\n') {
+          std::string ignored;
+          if (!read_line(ignored)) return;
+          got = peek(buffer, 256);
+          fresh = true;
+          if (got == 0) return;
+        } else {
+          ready = true;
+        }
+        break;
+      }
+    } while (!ready && (got == 256 || fresh));
+    if (peek(buffer, 8) < 8 || lower(std::string(buffer, 8)) != "metadata") return;
+    std::string line;
+    if (!read_line(line)) return;
+    while (read_line(line)) {
+      line = lower(line);
+      if (line.empty()) break;
+      if (line.rfind("component_names", 0) == 0) {
+        for (long long i = 0; i < components; ++i)
+          if (!read_line(line)) break;
+        continue;
+      }
+      int keys = 0;
+      if (line.rfind("information", 0) == 0 && std::sscanf(line.c_str(), "information %d", &keys) == 1) throw Ends{};
+    }
+  }
+
+  // ---- ReadFieldData: VTK's readers Delete() what it returns without a look, so each way it
+  // returns null is an error here.
+  void field(std::size_t at, const std::string& word) {
+    // vtkStructuredGridReader's information pass takes any word starting with "field" for one
+    const std::string section = lower(word) == "field" ? "FIELD" : "'" + printable(word) + "' (a FIELD section to VTK 9.1)";
+    std::string name;
+    int arrays = 0;
+    if (!(read_string(name) && read(arrays))) fail(at, section + ": expected the field's name and its number of arrays ('FIELD name count')");
+    claim(at, "FIELD '" + name + "'", std::uint64_t(std::max(arrays, 0)));
+    for (int i = 0; i < arrays; ++i) {
+      const std::size_t array_at = next_word_at();
+      const std::string which = section + " '" + printable(name) + "' array " + std::to_string(i + 1) + " of " + std::to_string(arrays);
+      std::string array_name, type;
+      long long components = 0, tuples = 0;
+      if (!read_string(array_name)) fail(array_at, which + ": expected 'name components tuples type', found the end of the file");
+      if (array_name == "NULL_ARRAY") continue;
+      if (!(read(components) && read(tuples) && read_string(type)))
+        fail(array_at, which + " ('" + printable(array_name) + "'): expected 'name components tuples type' and the values");
+      const std::string problem = array(type, tuples, components, array_at, "field array '" + array_name + "'");
+      if (!problem.empty()) fail(array_at, which + " ('" + printable(array_name) + "'): " + problem);
+    }
+  }
+
+  // ---- a cell list before version 5: "KEYWORD ncells size", then `size` ints
+  long long legacy_cells(std::size_t at, const std::string& keyword, bool unstructured) {
+    long long cells = 0, size = 0;
+    if (!(read(cells) && read(size)) || size < 0) throw Ends{};  // VTK reports it (a negative size: std::length_error)
+    claim(at, keyword, std::uint64_t(size));
+    const std::string what = keyword + " " + std::to_string(cells) + " " + std::to_string(size);
+    const std::string layout = "expected each cell's point count followed by that many point ids, " + std::to_string(size) + " values in all";
+    // vtkCellArray::ImportLegacyFormat's walk: a count, then that many ids, within the list
+    long long cell = -1, ids_left = 0, count = 0, position = 0;
+    auto next = [&](long long v) {
+      ++position;
+      if (ids_left > 0) {
+        --ids_left;
+        return;
+      }
+      ++cell;
+      count = v;
+      if (v < 0) fail(at, what + ": cell " + std::to_string(cell) + " has a point count of " + std::to_string(v) + " (" + layout + ")");
+      if (v > size - position)
+        fail(at, what + ": cell " + std::to_string(cell) + " has " + std::to_string(v) + " points, more than the " +
+                     std::to_string(size - position) + " values left in the list (" + layout + ")");
+      ids_left = v;
+    };
+    if (binary_) {
+      skip_rest_of_line();
+      if (is_.fail()) return cells;  // VTK's read then reads nothing and keeps its zeros; the stream stays failed
+      const auto start = std::size_t(is_.tellg());
+      if (!skip_binary(std::uint64_t(size) * 4)) {
+        if (unstructured) throw Ends{};  // vtkUnstructuredGridReader reports it and stops
+        fail(at, what + ": the cell list needs " + std::to_string(std::uint64_t(size) * 4) + " bytes (big-endian int32), " +
+                     std::to_string(text_.size() - start) + " are left in the file");
+      }
+      for (long long i = 0; i < size; ++i) {
+        const auto* b = reinterpret_cast<const unsigned char*>(text_.data() + start + std::size_t(i) * 4);
+        next(std::int32_t(std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | b[3]));
+      }
+    } else if (!unstructured) {  // ReadCellsLegacy(size, data): `size` ints, each must be there
+      for (long long i = 0; i < size; ++i) {
+        int v = 0;
+        if (!read(v))
+          fail(at, what + ": the cell list has " + std::to_string(i) + " of its " + std::to_string(size) + " integers (" + layout + ")");
+        next(v);
+      }
+    } else {  // ReadCellsLegacy(size, data, 0, ncells, 0): per cell its count, then that many ids, into `size` ints
+      for (long long c = 0; c < cells; ++c) {
+        int v = 0;
+        if (!read(v)) throw Ends{};  // VTK reports it and stops
+        if (position == size)
+          fail(at, what + ": cell " + std::to_string(c) + " of " + std::to_string(cells) + " lies beyond the list's " + std::to_string(size) +
+                       " values (" + layout + ")");
+        next(v);
+        for (int k = 0; k < v; ++k) {
+          int id = 0;
+          read(id);  // VTK does not look whether the ids were read
+          next(id);
+        }
+      }
+    }
+    return cells;
+  }
+
+  // ---- the readers' geometry loops (ReadMeshSimple), up to POINT_DATA / CELL_DATA
+  void geometry(Reader reader) {
+    bool dims_read = false;
+    std::string word;
+    for (std::size_t at = next_word_at(); read_string(word); at = next_word_at()) {
+      const bool points_reader = reader == Reader::PolyData || reader == Reader::StructuredGrid;
+      const bool extent_reader = reader == Reader::StructuredPoints || reader == Reader::StructuredGrid || reader == Reader::RectilinearGrid;
+      if (starts(word, "field")) {
+        field(at, word);
+      } else if (extent_reader && starts(word, "extent") && !dims_read) {
+        int e = 0;
+        for (int i = 0; i < 6; ++i)
+          if (!read(e)) return;
+        dims_read = true;
+      } else if (extent_reader && starts(word, "dimensions")) {
+        int d = 0;
+        for (int i = 0; i < 3; ++i)
+          if (!read(d)) return;
+        dims_read = true;
+      } else if (reader == Reader::StructuredPoints && (starts(word, "aspect_ratio") || starts(word, "spacing") || starts(word, "origin"))) {
+        double v = 0;
+        for (int i = 0; i < 3; ++i)
+          if (!read(v)) return;
+      } else if (reader == Reader::StructuredGrid && major_ < 4 && starts(word, "blanking")) {
+        return;  // not modelled
+      } else if (points_reader && starts(word, "points")) {
+        long long n = 0;
+        std::string type;
+        if (!read(n)) return;
+        if (read_string(type)) array(type, n, 3, at, "POINTS");  // ReadPointCoordinates; the loop carries on when it fails
+      } else if (reader == Reader::RectilinearGrid &&
+                 (starts(word, "x_coordinate") || starts(word, "y_coordinate") || starts(word, "z_coordinate"))) {
+        long long n = 0;
+        std::string type;
+        if (!read(n)) return;
+        if (read_string(type)) array(type, static_cast<int>(n), 1, at, lower(word).substr(0, 12));  // ReadCoordinates takes an int
+      } else if (reader == Reader::PolyData &&
+                 (starts(word, "vertices") || starts(word, "lines") || starts(word, "polygons") || starts(word, "triangle_strips"))) {
+        if (major_ >= 5) return;  // OFFSETS and CONNECTIVITY arrays (vtkDataReader::ReadCells): not modelled
+        legacy_cells(at, upper(word), false);
+      } else {
+        return;  // CELL_DATA or POINT_DATA (the loop ends), or a word VTK reports as unrecognized
+      }
+    }
+  }
+
+  // vtkUnstructuredGridReader::ReadMeshSimple's loop. Once it holds cells (CELLS) or cell types
+  // (allocated as soon as CELL_TYPES gives their count), every error return leaks them, and so
+  // does a second CELLS or CELL_TYPES section: each of these is an error here (the leaks fail the
+  // fuzz target's leak check).
+  void unstructured_grid() {
+    bool cells_held = false, types_held = false;
+    long long cells = 0, points = 0;  // ncells (the last CELLS or CELL_TYPES count) and numPts, as VTK keeps them
+    std::string word;
+    for (std::size_t at = next_word_at(); read_string(word); at = next_word_at()) {
+      // VTK stops with an error here: with cells or types held, they leak
+      auto stops = [&](const std::string& what) {
+        if (cells_held || types_held)
+          fail(at, what + " (VTK 9.1's unstructured-grid reader then stops and leaks the cells it read)");
+        throw Ends{};
+      };
+      if (starts(word, "field")) {
+        field(at, word);
+      } else if (starts(word, "points")) {
+        std::string type;
+        if (!read(points)) stops("POINTS: expected the number of points");
+        if (!read_string(type)) stops("POINTS " + std::to_string(points) + ": expected the points' type");
+        const std::string problem = array(type, points, 3, at, "POINTS");
+        if (!problem.empty()) stops("POINTS " + std::to_string(points) + ": " + problem);
+      } else if (starts(word, "cells")) {
+        if (cells_held) stops("a second CELLS section, expected one");
+        if (major_ >= 5) {
+          cells_held = version5_cells(at, stops);
+        } else {
+          try {
+            cells = legacy_cells(at, "CELLS", true);
+          } catch (const Ends&) {
+            stops("CELLS: the cell list cannot be read");
+          }
+          cells_held = true;
+        }
+      } else if (starts(word, "cell_types")) {
+        if (types_held) stops("a second CELL_TYPES section, expected one");
+        if (!read(cells) || cells < 0) stops("CELL_TYPES: expected the number of cells");  // a negative count: new int[] throws
+        claim(at, "CELL_TYPES", std::uint64_t(cells));
+        types_held = true;
+        bool complete = true;
+        if (binary_) {
+          skip_rest_of_line();
+          complete = skip_binary(std::uint64_t(cells) * 4);
+        } else {
+          int type = 0;
+          for (long long i = 0; i < cells && complete; ++i) complete = read(type);
+        }
+        if (!complete) stops("CELL_TYPES " + std::to_string(cells) + ": the cell types are not all there");
+      } else if (starts(word, "cell_data") || starts(word, "point_data")) {
+        const bool cell = starts(word, "cell_data");
+        long long n = 0;
+        if (!read(n)) stops(upper(word) + ": expected a count");
+        if (n != (cell ? cells : points))
+          stops(upper(word) + " " + std::to_string(n) + ": expected " + std::to_string(cell ? cells : points) + (cell ? " cells" : " points") +
+                ", the count of " + (cell ? "CELLS / CELL_TYPES" : "POINTS"));
+        return;  // VTK leaves the loop and reads the attribute data
+      } else {
+        stops("'" + printable(word) + "': an unrecognized keyword, expected POINTS, CELLS, CELL_TYPES, FIELD, CELL_DATA or POINT_DATA");
+      }
+    }
+  }
+
+  // vtkDataReader::ReadCells (version 5): "CELLS offsets connectivity", then OFFSETS type and its
+  // array, CONNECTIVITY type and its array. True when VTK holds the cells afterwards.
+  template <typename Stops>
+  bool version5_cells(std::size_t at, Stops& stops) {
+    long long offsets = 0, connectivity = 0;
+    if (!(read(offsets) && read(connectivity))) stops("CELLS: expected the sizes of the offsets and connectivity arrays");
+    if (offsets < 1) return true;  // an empty cell array
+    std::string word, offsets_type, connectivity_type;
+    if (!(read_string(word) && lower(word) == "offsets" && read_string(offsets_type))) stops("CELLS: expected 'OFFSETS type'");
+    if (const std::string problem = array(offsets_type, offsets, 1, at, "OFFSETS"); !problem.empty()) stops("OFFSETS: " + problem);
+    if (!(read_string(word) && lower(word) == "connectivity" && read_string(connectivity_type))) stops("CELLS: expected 'CONNECTIVITY type'");
+    if (const std::string problem = array(connectivity_type, connectivity, 1, at, "CONNECTIVITY"); !problem.empty())
+      stops("CONNECTIVITY: " + problem);
+    // vtkCellArray::SetData takes two arrays of one 32- or 64-bit integer type; what it makes of others is not modelled
+    if (lower(offsets_type) != "vtktypeint64" || lower(connectivity_type) != "vtktypeint64") throw Ends{};
+    return true;
+  }
+
+  // A word for a message: control and non-ASCII bytes as '?', at most 40 characters.
+  static std::string printable(std::string s) {
+    for (auto& c : s)
+      if (c < 32 || c > 126) c = '?';
+    return s.size() > 40 ? s.substr(0, 40) + "..." : s;
+  }
+  static std::string upper(std::string s) {
+    for (auto& c : s) c = char(std::toupper(static_cast<unsigned char>(c)));
+    return s;
+  }
+
+  // vtkStructuredGridReader::ReadMetaDataSimple: every word of the file, up to the dimensions;
+  // a word starting with "field" is a FIELD section.
+  void structured_grid_information() {
+    bool dims_read = false;
+    std::string word;
+    for (std::size_t at = next_word_at(); read_string(word); at = next_word_at()) {
+      if (starts(word, "field")) field(at, word);
+      const int numbers = starts(word, "dimensions") ? 3 : starts(word, "extent") ? 6 : 0;
+      if (numbers > 0 && !dims_read) {
+        int v = 0;
+        for (int i = 0; i < numbers; ++i)
+          if (!read(v)) return;
+        dims_read = true;
+      }
+    }
+  }
+
+  const fs::path& path_;
+  const std::string& text_;
+  std::istringstream is_;
+  const std::uint64_t max_values_;
+  const std::string why_;
+  bool binary_ = false;
+  int major_ = 0, minor_ = 0;
+};
+
 // VTK XML: the counts of the XML part (NumberOfPoints, NumberOfCells, ..., the extents,
 // NumberOfTuples x NumberOfComponents) must fit in the file, allowing for zlib's ~1032:1 (1100 here)
 // on top of 8 values per byte.
@@ -579,6 +1223,233 @@ void check_xml_counts(const fs::path& path) {
       }
       check_claim(path, std::string("attribute ") + name, name, points, max_values, why);
     });
+}
+
+// VTK XML: the compressed block headers (VTK's file format, "Compressed data": [number of blocks,
+// block size, last block's size, each block's compressed size], words of header_type (UInt32 unless
+// header_type="UInt64") in byte_order, before the array's blocks; base64 for inline binary data and
+// for appended data not encoded "raw"). VTK 9.1's vtkXMLDataParser uses them unchecked
+// (ReadCompressionHeader, ReadCompressedData): block size 0 divides by zero, a last block larger
+// than the block size reads a block past the list, no blocks with a last block reads through a
+// null list, and the counts and sizes are allocated before they are read. Checked here for every
+// array of a file with a compressor: the header and the blocks must lie within the file.
+struct XmlTag {
+  std::string name;
+  std::map<std::string, std::string> attributes;
+  std::size_t end = 0;  // just after '>'
+};
+
+// The character data of XML attribute values: the five named entities and character references
+// (enough for the numbers and names read here); nullopt for anything else expat would refuse.
+std::optional<std::string> xml_unescape(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != '&') {
+      out += (s[i] == '\t' || s[i] == '\n' || s[i] == '\r') ? ' ' : s[i];  // attribute value normalization
+      continue;
+    }
+    const std::size_t semi = s.find(';', i);
+    if (semi == std::string::npos) return std::nullopt;
+    const std::string entity = s.substr(i + 1, semi - i - 1);
+    static const std::map<std::string, char> named = {{"lt", '<'}, {"gt", '>'}, {"amp", '&'}, {"quot", '"'}, {"apos", '\''}};
+    if (auto it = named.find(entity); it != named.end()) out += it->second;
+    else if (entity.size() > 1 && entity[0] == '#') {
+      const bool hex = entity[1] == 'x';
+      const std::string digits = entity.substr(hex ? 2 : 1);
+      if (digits.empty() || digits.size() > 6 || digits.find_first_not_of(hex ? "0123456789abcdefABCDEF" : "0123456789") != std::string::npos)
+        return std::nullopt;
+      const long code = std::stol(digits, nullptr, hex ? 16 : 10);
+      if (code <= 0 || code > 127) return std::nullopt;  // beyond ASCII: not a digit or a name VTK compares
+      out += char(code);
+    } else {
+      return std::nullopt;
+    }
+    i = semi;
+  }
+  return out;
+}
+
+// The start tags of `text` up to and including <AppendedData> (VTK stops parsing there), skipping
+// comments, processing instructions, CDATA, declarations and end tags; nullopt where the XML is
+// not well formed the way the scan needs (expat then fails, and VTK reports it).
+std::optional<std::vector<XmlTag>> xml_start_tags(const std::string& text) {
+  std::vector<XmlTag> tags;
+  auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  std::size_t p = 0;
+  while ((p = text.find('<', p)) != std::string::npos) {
+    auto skip_to = [&](const char* close) {
+      const std::size_t q = text.find(close, p);
+      return q == std::string::npos ? q : q + std::strlen(close);
+    };
+    if (text.compare(p, 4, "<!--") == 0) p = skip_to("-->");
+    else if (text.compare(p, 2, "<?") == 0) p = skip_to("?>");
+    else if (text.compare(p, 9, "<![CDATA[") == 0) p = skip_to("]]>");
+    else if (text.compare(p, 2, "<!") == 0 || text.compare(p, 2, "</") == 0) p = skip_to(">");
+    else {
+      XmlTag tag;
+      std::size_t q = p + 1;
+      while (q < text.size() && !is_space(text[q]) && text[q] != '/' && text[q] != '>') tag.name += text[q++];
+      while (true) {
+        while (q < text.size() && is_space(text[q])) ++q;
+        if (q >= text.size()) return std::nullopt;
+        if (text[q] == '>' || (text[q] == '/' && q + 1 < text.size() && text[q + 1] == '>')) {
+          tag.end = q + (text[q] == '>' ? 1 : 2);
+          break;
+        }
+        std::string name;
+        while (q < text.size() && !is_space(text[q]) && text[q] != '=' && text[q] != '>') name += text[q++];
+        while (q < text.size() && is_space(text[q])) ++q;
+        if (q >= text.size() || text[q] != '=') return std::nullopt;
+        ++q;
+        while (q < text.size() && is_space(text[q])) ++q;
+        if (q >= text.size() || (text[q] != '"' && text[q] != '\'')) return std::nullopt;
+        const std::size_t close = text.find(text[q], q + 1);
+        if (close == std::string::npos) return std::nullopt;
+        auto value = xml_unescape(text.substr(q + 1, close - q - 1));
+        if (!value) return std::nullopt;
+        tag.attributes[name] = *value;
+        q = close + 1;
+      }
+      p = tag.end;
+      tags.push_back(std::move(tag));
+      if (tags.back().name == "AppendedData") break;
+      continue;
+    }
+    if (p == std::string::npos) break;
+  }
+  return tags;
+}
+
+// Base64 (RFC 4648, as vtkBase64Utilities decodes it): up to `bytes` bytes decoded from `text` at
+// `at`, stopping at the first character that is no part of a quad.
+std::string base64_prefix(const std::string& text, std::size_t at, std::size_t bytes) {
+  auto value = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    return c == '+' ? 62 : c == '/' ? 63 : -1;
+  };
+  std::string out;
+  for (std::size_t p = at; out.size() < bytes && p + 4 <= text.size(); p += 4) {
+    const int a = value(text[p]), b = value(text[p + 1]), c = value(text[p + 2]), d = value(text[p + 3]);
+    if (a < 0 || b < 0) break;
+    out += char(a << 2 | b >> 4);
+    if (c < 0) break;  // '=' padding
+    out += char((b & 15) << 4 | c >> 2);
+    if (d < 0) break;
+    out += char((c & 3) << 6 | d);
+  }
+  if (out.size() > bytes) out.resize(bytes);
+  return out;
+}
+
+// A <Points> element's array must have 3 components: VTK 9.1's structured readers copy a
+// piece's points into the whole extent assuming 3 (vtkXMLStructuredDataReader::ReadSubExtent
+// read past the array of a 1-component one; fuzz/corpus/vtk_xml/reg-points-one-component).
+void check_xml_points(const fs::path& path, const std::string& text) {
+  const auto tags = xml_start_tags(text);
+  if (!tags) return;  // VTK reports it
+  for (std::size_t i = 0; i + 1 < tags->size(); ++i) {
+    if ((*tags)[i].name != "Points" || (*tags)[i + 1].name != "DataArray") continue;
+    const auto& a = (*tags)[i + 1].attributes;
+    const auto it = a.find("NumberOfComponents");
+    if (it == a.end() || it->second != "3")
+      fail_input(path.string() + ": Points DataArray NumberOfComponents",
+                 "expected \"3\" (x, y, z), got " + (it == a.end() ? std::string("none (1)") : "\"" + it->second + "\""));
+  }
+}
+
+void check_xml_compressed_blocks(const fs::path& path, const std::string& text) {
+  const auto tags = xml_start_tags(text);
+  if (!tags || tags->empty() || tags->front().name != "VTKFile") return;  // VTK reports it
+  const auto& root = tags->front().attributes;
+  auto attribute = [](const XmlTag& tag, const char* name) -> const std::string* {
+    auto it = tag.attributes.find(name);
+    return it == tag.attributes.end() ? nullptr : &it->second;
+  };
+  const std::string* compressor = attribute(tags->front(), "compressor");
+  if (!compressor || (*compressor != "vtkZLibDataCompressor" && *compressor != "vtkLZ4DataCompressor" && *compressor != "vtkLZMADataCompressor"))
+    return;  // uncompressed: ReadUncompressedData checks its one size
+  bool big_endian = false;
+  std::size_t word = 4;
+  if (auto it = root.find("byte_order"); it != root.end()) {
+    if (it->second != "BigEndian" && it->second != "LittleEndian") return;  // VTK reports it
+    big_endian = it->second == "BigEndian";
+  }
+  if (auto it = root.find("header_type"); it != root.end()) {
+    if (it->second != "UInt32" && it->second != "UInt64") return;  // VTK reports it
+    word = it->second == "UInt64" ? 8 : 4;
+  }
+  // where the appended data start (vtkXMLDataParser::FindAppendedDataPosition): after '>',
+  // white space and the '_'
+  std::size_t appended = 0;  // no AppendedData element: VTK reads from the start of the file
+  bool appended_raw = false;
+  if (tags->back().name == "AppendedData") {
+    const std::string* encoding = attribute(tags->back(), "encoding");
+    appended_raw = encoding && *encoding == "raw";
+    appended = tags->back().end;
+    while (appended < text.size() && std::strchr(" \t\n\r", text[appended])) ++appended;
+    if (appended < text.size() && text[appended] == '_') ++appended;
+  }
+  const std::uint64_t max_block = saturating_mul(std::uint64_t(text.size()) * 8, 1100) + 4096;  // as check_xml_counts
+  for (const XmlTag& tag : *tags) {
+    if (tag.name != "DataArray" && tag.name != "Array") continue;
+    // vtkXMLReader's ReadArrayValues: an "offset" attribute means appended data (whatever the
+    // format says; an offset that does not parse is 0), else format="binary" inline base64
+    const std::string* format = attribute(tag, "format");
+    const std::string* offset_text = attribute(tag, "offset");
+    std::size_t at = 0, end = text.size();
+    bool raw = false;
+    if (offset_text) {
+      long long offset = 0;
+      if (!(std::istringstream(*offset_text) >> offset)) offset = 0;
+      if (offset < 0 || std::uint64_t(offset) > text.size() - appended) continue;  // VTK's read fails and reports it
+      at = appended + std::size_t(offset);
+      raw = appended_raw;
+    } else if (format && *format == "binary") {  // inline base64 after the start tag's white space, up to the next tag
+      at = tag.end;
+      while (at < text.size() && std::strchr(" \t\n\r", text[at])) ++at;
+      end = std::min(text.size(), text.find('<', at));
+    } else {
+      continue;
+    }
+    const std::string name = attribute(tag, "Name") ? *attribute(tag, "Name") : std::string();
+    const std::string where = "DataArray '" + name + "' (" + (offset_text ? "appended" : "inline binary") + " data at byte " + std::to_string(at) + ")";
+    // the bytes of the stream from `at`: raw, or decoded from base64
+    auto stream_bytes = [&](std::size_t bytes) { return raw ? text.substr(at, std::min(bytes, end - at)) : base64_prefix(text, at, bytes); };
+    auto header_word = [&](const std::string& h, std::size_t i) {
+      std::uint64_t v = 0;
+      for (std::size_t b = 0; b < word; ++b) v |= std::uint64_t(static_cast<unsigned char>(h[i * word + (big_endian ? word - 1 - b : b)])) << (8 * b);
+      return v;
+    };
+    const std::string head = stream_bytes(3 * word);
+    if (head.size() < 3 * word) continue;  // "Error reading beginning of compression header": VTK reports it
+    const std::uint64_t blocks = header_word(head, 0), block_size = header_word(head, 1), last_size = header_word(head, 2);
+    const std::string sizes = std::to_string(blocks) + " blocks of " + std::to_string(block_size) + " bytes, the last of " + std::to_string(last_size);
+    // the bytes the stream holds from `at`: raw bytes, or 3 per 4 base64 characters
+    const std::uint64_t capacity = raw ? end - at : (end - at) / 4 * 3;
+    if (blocks == 0 ? last_size != 0 : block_size == 0)
+      fail_input(path.string(), where + ": compression header claims " + sizes + " (expected a block size > 0, or no blocks and a last block of 0)");
+    if (last_size > block_size)
+      fail_input(path.string(), where + ": compression header claims " + sizes + " (expected the last block no larger than the block size)");
+    if (block_size > max_block || block_size > physical_memory_bytes())
+      fail_input(path.string(), where + ": compression header claims " + sizes + ", more than a file of " + std::to_string(text.size()) +
+                                    " bytes holds, even compressed");
+    const std::uint64_t header_bytes = saturating_mul(saturating_add(blocks, 3), word);
+    if (header_bytes > capacity)
+      fail_input(path.string(), where + ": compression header claims " + std::to_string(blocks) + " blocks, whose " + std::to_string(header_bytes) +
+                                    "-byte header is longer than the " + std::to_string(capacity) + " bytes left in the file");
+    const std::string header = stream_bytes(std::size_t(header_bytes));
+    if (header.size() < header_bytes) continue;  // "Error reading compression header": VTK reports it
+    std::uint64_t compressed = 0;
+    for (std::uint64_t i = 0; i < blocks; ++i) compressed = saturating_add(compressed, header_word(header, 3 + std::size_t(i)));
+    // the blocks follow the header (base64: the header is a chunk of its own, padded to a quad)
+    const std::uint64_t header_stream = raw ? header_bytes : (header_bytes + 2) / 3 * 3;
+    const std::uint64_t left = capacity > header_stream ? capacity - header_stream : 0;
+    if (compressed > left)
+      fail_input(path.string(), where + ": compression header claims " + std::to_string(blocks) + " blocks of " + std::to_string(compressed) +
+                                    " compressed bytes in all, more than the " + std::to_string(left) + " bytes left in the file after the header");
+  }
 }
 
 // PLOT3D, the layout fcv reads (single grid, 3-D, binary big-endian, float, no IBLANK, no record
@@ -719,9 +1590,24 @@ Data read_metaimage(const fs::path& path, VoxelKind kind) {
   const MetaCompressed compressed = check_meta_header(path);
   vtkNew<vtkMetaImageReader> reader;
   reader->SetFileName(path.c_str());
-  update_reader(reader.Get(), path, "reading MetaImage");
-  if (!compressed.data_file.empty()) decompress_meta_data(compressed, volume_array(reader->GetOutput(), path), path);
-  return image_to_data(reader->GetOutput(), kind, path);
+  if (compressed.data_file.empty()) {
+    update_reader(reader.Get(), path, "reading MetaImage");
+    return image_to_data(reader->GetOutput(), kind, path);
+  }
+  // Compressed: VTK reads the header only (vtkMetaImageReader::ExecuteInformation) and fcv
+  // decompresses the data into an image of the header's extent, spacing, origin and type.
+  {
+    VtkErrors errors(reader);
+    reader->UpdateInformation();
+    errors.check(path, "reading MetaImage");
+  }
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetExtent(reader->GetDataExtent());
+  image->SetSpacing(reader->GetDataSpacing());
+  image->SetOrigin(reader->GetDataOrigin());
+  image->AllocateScalars(reader->GetDataScalarType(), reader->GetNumberOfScalarComponents());
+  decompress_meta_data(compressed, volume_array(image, path), path);
+  return image_to_data(image, kind, path);
 }
 
 Data read_nifti(const fs::path& path, VoxelKind kind) {
@@ -754,6 +1640,10 @@ Data read_vtk_legacy(const fs::path& path, VoxelKind kind) {
       fail_input(path.string(), "line 1: expected '# vtk DataFile Version x.y' (a legacy VTK file), found '" + first.substr(0, 40) + "'");
   }
   check_legacy_counts(path);
+  {
+    const std::string text = read_text_file(path);
+    LegacyReplay(path, text).run();
+  }
   // The reader for the DATASET type, used directly: vtkDataSetReader would hide the inner reader,
   // whose complaints about short data ("Error reading ascii data") are warnings, errors here.
   vtkNew<vtkDataSetReader> probe;
@@ -793,6 +1683,9 @@ Data read_vtk_legacy(const fs::path& path, VoxelKind kind) {
 Data read_vtk_xml(const fs::path& path, VoxelKind kind) {
   require_file(path);
   check_xml_counts(path);
+  const std::string text = read_text_file(path);
+  check_xml_compressed_blocks(path, text);
+  check_xml_points(path, text);
   vtkNew<vtkXMLGenericDataObjectReader> reader;
   reader->SetFileName(path.c_str());
   VtkErrors errors(reader);
@@ -851,6 +1744,9 @@ Mesh read_plot3d(const fs::path& xyz, const fs::path& q) {
 
 Mesh read_exodus(const fs::path& path) {
   require_file(path);
+  // netCDF allocates what a classic header's counts say before reading them: walked first
+  // (netcdf_header.h; a netCDF-4/HDF5 file is left to HDF5)
+  check_netcdf_classic_header(path, read_text_file(path));
   vtkNew<vtkExodusIIReader> reader;
   VtkErrors errors(reader);
   if (!reader->CanReadFile(path.c_str())) fail_input(path.string(), "not an ExodusII file");

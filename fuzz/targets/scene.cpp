@@ -18,8 +18,15 @@
 //  - data sets must be tiny: the bundled cars and tetramesh, procedural ones with size <= 24,
 //    rows <= 2000, dims <= 16, aa <= 2, iterations <= 32, flow cells <= 2000, plant tanks and
 //    pumps <= 8 and circle <= 32 (the plant's defaults are small; the others' are not);
-//  - flowfc: "grid" <= 24; part 2's modes (streamlines, trace, isosurface, render) are skipped
-//    (still being written; their scene fields are not in this target yet);
+//  - flowfc: "grid" <= 24 (12 in mode render); part 2's modes (streamlines, trace, isosurface,
+//    render) are also rendered once after prepare() (their work is in render(): the lines, the iso
+//    voxels, the frame),
+//    with at most 8 evenly spaced lines ("max_lines" given; 4 in mode render), a lattice of at
+//    most 2 or at most 8 seeds (one of them given), an RK45 tolerance of at least 1e-5 (set so when
+//    absent: the reference's default is 1e-8), lines at most 2 long (the procedural flow's longest
+//    side), a line width of at most 2 voxels and a 32x32 image (the reference locates every
+//    step's points exactly and covers voxels by exact capsules: under the sanitizers the seeds'
+//    32 lines at grid 16 took 1-2 s, 16 lines 4 long timed out on the loaded machine);
 //  - sdof: at most 24 shapes ("count" or "objects") of "size" <= 64 px (the shapes application;
 //    its seed of 20 shapes up to 320 px took 1.1 s at 160x120);
 //  - processvis: a procedural process of at most 64 sensors and 2000 samples
@@ -28,6 +35,7 @@
 //    models, brush files, the sdof listing, the processvis plant description and stream), sdof's
 //    town map cut to two features a layer, and an 8^3 copy of scenes/twolevel/basins.json for
 //    sdof's volume application.
+#include "common/check_flowfc.h"
 #include "common/fuzz_io.h"
 #include "core/registry.h"
 #include "core/scene.h"
@@ -121,8 +129,17 @@ bool above(const nlohmann::json& j, const char* key, double limit) {
 bool within_limits(const fcv::Scene& scene, const std::string& mode) {
   const nlohmann::json& j = scene.json;
   if (scene.technique == "flowfc") {
-    if (mode != "resample" && mode != "brush" && mode != "scatterplot") return false;
-    if (above(j, "grid", 24)) return false;
+    if (above(j, "grid", mode == "render" ? 12 : 24)) return false;
+    if (j.contains("streamlines") && j["streamlines"].is_object()) {
+      const nlohmann::json& s = j["streamlines"];
+      // the render mode covers voxels by exact capsules (line_raster.h), the slowest part by far
+      if (above(s, "max_lines", mode == "render" ? 4 : 8) || above(s, "lattice", 2) || above(s, "max_length", 2) || above(s, "width", 2))
+        return false;
+      if (!s.contains("max_lines") && mode != "trace") return false;  // its default is 10^5 lines
+      if (mode == "trace" && !s.contains("lattice") && !s.contains("seeds")) return false;  // the default lattice is 8
+      if (s.contains("tolerance") && s["tolerance"].is_number() && s["tolerance"].get<double>() < 1e-5) return false;
+      if (s.contains("seeds") && s["seeds"].is_array() && s["seeds"].size() > 8) return false;
+    }
   }
   if (scene.technique == "sdof") {  // shapes: their number and size (each draws a layer of exact coverage)
     if (above(j, "count", 24)) return false;
@@ -157,13 +174,15 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     if (!small_dataset(scene.dataset, 24)) return;
     if (scene.labels && scene.labels->source && !small_dataset(*scene.labels->source, 24)) return;
     const bool sdof_volume = scene.technique == "sdof" && scene.json.is_object() && scene.json.value("application", nlohmann::json()) == "volume";
-    const int side = scene.technique == "rbf" ? 48 : sdof_volume ? 16 : scene.technique == "sdof" ? 160 : 256;
+    const int side = scene.technique == "rbf" ? 48 : sdof_volume ? 16 : scene.technique == "sdof" ? 160 : scene.technique == "flowfc" ? 32 : 256;
     scene.width = std::min(scene.width, side);
     scene.height = std::min(scene.height, side);
     if (scene.json.is_object()) {
       if (scene.json.contains("image")) scene.json["image"] = {scene.width, scene.height};
       nlohmann::json& j = scene.json;
       if (scene.technique == "rbf" && j.contains("slices") && j["slices"].is_number() && j["slices"].get<double>() > 4) j["slices"] = 4;
+      if (scene.technique == "flowfc" && j.contains("streamlines") && j["streamlines"].is_object() && !j["streamlines"].contains("tolerance"))
+        j["streamlines"]["tolerance"] = 1e-5;  // the reference's default is 1e-8
     }
     const TechniqueInfo& technique = TechniqueRegistry::get(scene.technique);
     const ModeInfo& mode = technique.mode_of(scene.json, scene.file.string());
@@ -189,6 +208,8 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     RenderSettings settings;
     settings.threads = 1;
     v->prepare(scene, settings);
+    if (scene.technique == "flowfc" && mode.name != "resample" && mode.name != "brush" && mode.name != "scatterplot")
+      fuzz::check_part2_output(v->render(), mode.name);
   });
   return 0;
 }

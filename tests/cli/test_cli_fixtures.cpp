@@ -139,7 +139,9 @@ TEST(RunCaseTimeout, AHangingOrCrashingCaseBecomesFailedRecordsAndTheRunGoesOn) 
   EXPECT_EQ(failure["fine-after/fast"], "");
   EXPECT_EQ(results["settings"]["case_timeout_s"], 3);
   for (const auto& rec : results["records"]) {
-    if (rec["case"] == "fine" || rec["case"] == "fine-after") EXPECT_TRUE(rec["within_budget"].get<bool>()) << rec.dump();
+    if (rec["case"] == "fine" || rec["case"] == "fine-after") {
+      EXPECT_TRUE(rec["within_budget"].get<bool>()) << rec.dump();
+    }
   }
 }
 

@@ -66,7 +66,7 @@ double quadrant_area(double x, double y, double r) {
   x = std::min(std::abs(x), r), y = std::min(std::abs(y), r);
   if (x * x + y * y <= r * r) return sx * sy * x * y;
   auto under_circle = [r](double t) { return 0.5 * (t * std::sqrt(std::max(0.0, r * r - t * t)) + r * r * std::asin(t / r)); };
-  const double x_star = std::sqrt(r * r - y * y);
+  const double x_star = std::sqrt(std::max(0.0, r * r - y * y));  // (r*r - y*y may round below 0 at y = r, e.g. fused into an FMA)
   return sx * sy * (y * x_star + under_circle(x) - under_circle(x_star));
 }
 double disc_rectangle_area(double x0, double x1, double y0, double y1, double r) {

@@ -196,8 +196,10 @@ TEST(SdofTiming, DISABLED_FullImageBlursAndFrames) {
         {"opencl", [&](Image& c, double b, int) { cl.blur(c, b); }}, {"opencv-box", sdof::opencv_box_blur},
         {"oiio-box", sdof::oiio_box_blur}};
     std::map<std::string, std::map<double, double>> t;
-    for (const auto& [name, blur] : paths)
+    for (const auto& path : paths)  // (no structured binding: clang 14 cannot capture one in the lambdas below)
       for (double b : {4.0, 64.0}) {
+        const char* name = path.first;
+        const PeerBlur& blur = path.second;
         Image work;
         const int runs = std::string(name) == "oiio-box" ? 1 : kTimingRuns;  // OIIO's convolve takes seconds
         t[name][b] = median_ms([&] { work = input; }, [&] { blur(work, b, threads); }, runs);
