@@ -2,7 +2,8 @@
 # The whole test suite: installs the Debian packages, builds Release and runs every test, then
 # builds the ASan+UBSan configuration (clang 14) and runs the core, reader, two-level, RBF (OpenCL
 # host included), parcoords, sdof, flowfc, processvis, harness and conformance tests under it
-# (CMakePresets.json "sanitize" leaves out the slowest cases and the VTK peers' child processes),
+# (CMakePresets.json "sanitize" leaves out the slowest cases, the VTK peers' child processes and
+# the Graphviz peers, whose plugins load with RTLD_DEEPBIND, which the sanitizer runtime refuses),
 # then runs every fuzz target of that build for a few seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,9 +24,9 @@ fi
 # own sources compile here), for FCV_FUZZ_SECONDS (default 5) seconds over its committed corpus,
 # which includes the regression inputs of fixed findings; any crash, sanitizer report, leak,
 # hang over 1 s or allocation over 2 GiB fails the run, except in the targets of
-# FCV_FUZZ_KNOWN_OPEN: by default the four whose open findings are inside VTK 9.1's readers
+# FCV_FUZZ_KNOWN_OPEN: by default the three whose open findings are inside VTK 9.1's readers
 # (reports/reliability.md "Open"): they still run and print their result. FCV_FUZZ=0 leaves the
 # pass out.
 if [ "${FCV_SKIP_SANITIZE:-0}" != 1 ] && [ "${FCV_FUZZ:-1}" = 1 ]; then
-  FCV_FUZZ_KNOWN_OPEN="${FCV_FUZZ_KNOWN_OPEN-metaimage vtk_legacy vtk_xml exodus}" bash scripts/fuzz.sh all "${FCV_FUZZ_SECONDS:-5}"
+  FCV_FUZZ_KNOWN_OPEN="${FCV_FUZZ_KNOWN_OPEN-metaimage vtk_legacy exodus}" bash scripts/fuzz.sh all "${FCV_FUZZ_SECONDS:-5}"
 fi
