@@ -76,10 +76,7 @@ class CompactShearWarpRenderer {
   const BoundScene* scene_;
   const CompactLists* lists_;
   ShearWarpOptions options_;
-  ShadingTable shading_;
-  std::vector<ViewWeightTable> view_weights_;  // per style (contour styles only)
-  std::vector<float> opacity_correction_;      // kernels::opacity_correction_tables for a slice step of
-  double correction_length_ = 0;               // this many voxels
+  kernels::ViewTables tables_;
   std::vector<int> kernel_of_style_;
   Factorization factorization_;
   std::vector<LocalPixel> local_;

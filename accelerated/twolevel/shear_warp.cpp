@@ -146,9 +146,22 @@ struct ShearWarpRenderer::Frame {
   float termination = 2;
 };
 
+namespace kernels {
+void ViewTables::update(const BoundScene& scene, const DirectionCode& code, const Eigen::Vector3d& view, double length_voxels) {
+  const TwoLevelScene& s = scene.scene;
+  shading.update(view, s.material, code);
+  view_weights.resize(s.styles.size());
+  for (std::size_t i = 0; i < s.styles.size(); ++i)
+    if (s.styles[i].mode == LocalMode::Contour) view_weights[i].update(view, s.styles[i].contour.exponent, code);
+  if (opacity_correction.empty() || correction_length != length_voxels) {  // the step changes with the view
+    correction_length = length_voxels;
+    opacity_correction = opacity_correction_tables(length_voxels, view, s.material);
+  }
+}
+}  // namespace kernels
+
 ShearWarpRenderer::ShearWarpRenderer(const BoundScene& scene, const VoxelLists& lists, ShearWarpOptions options)
     : scene_(&scene), lists_(&lists), options_(options) {
-  view_weights_.resize(scene.scene.styles.size());
   for (const auto& s : scene.scene.styles) kernel_of_style_.push_back(kernels::kernel_of(s));
 }
 
@@ -202,10 +215,10 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
   const bool end_slice = depth == 0 || depth == int(f.slices.size()) - 1;
   kernels::RunConstants c;
   c.style = &style;
-  c.shade_factor = shading_.factor.data();
-  c.shade_highlight = shading_.highlight.data();
-  c.correction = opacity_correction_.data() + (end_slice ? kernels::kCorrectionSteps + 2 : 0);
-  c.view_weight = view_weights_[std::size_t(style_id)].weight.data();
+  c.shade_factor = tables_.shading.factor.data();
+  c.shade_highlight = tables_.shading.highlight.data();
+  c.correction = tables_.opacity_correction.data() + (end_slice ? kernels::kCorrectionSteps + 2 : 0);
+  c.view_weight = tables_.view_weights[std::size_t(style_id)].weight.data();
   c.directions = lists_->code().directions().data();
   c.depth = &frame.depth;
   c.material = &scene_->scene.material;
@@ -314,15 +327,7 @@ Image ShearWarpRenderer::render(const Camera& camera, int threads, std::map<std:
   frame.terminate = options_.termination_opacity <= 1 && b.scene.global == GlobalMode::Dvr;
   frame.termination = float(options_.termination_opacity);
 
-  // Tables recomputed when light, view or material change (thesis §2.4).
-  shading_.update(frame.view, b.scene.material, lists_->code());
-  for (std::size_t s = 0; s < b.scene.styles.size(); ++s)
-    if (b.scene.styles[s].mode == LocalMode::Contour)
-      view_weights_[s].update(frame.view, b.scene.styles[s].contour.exponent, lists_->code());
-  if (opacity_correction_.empty() || correction_length_ != frame.length_voxels) {  // the step changes with the view
-    correction_length_ = frame.length_voxels;
-    opacity_correction_ = kernels::opacity_correction_tables(frame.length_voxels, frame.view, b.scene.material);
-  }
+  tables_.update(b, lists_->code(), frame.view, frame.length_voxels);
   frame.depth = voxel_depth(f, b.grid(), frame.view, b.summary.bounding_radius);
 
   const std::size_t pixels = std::size_t(f.width) * std::size_t(f.height);

@@ -119,6 +119,17 @@ Image warp_base_plane_by_rows(const Factorization& f, const Camera& camera, cons
 
 namespace kernels {
 
+// The tables a frame's projection reads, recomputed only when light, view or material change
+// (thesis §2.4): the shading per normal code, the contour view weights per style, and the DVR
+// opacity correction for the view's slice step (projection_kernels.h opacity_correction_tables).
+struct ViewTables {
+  ShadingTable shading;
+  std::vector<ViewWeightTable> view_weights;  // per style (contour styles only)
+  std::vector<float> opacity_correction;      // for a slice step of
+  double correction_length = 0;               // this many voxels
+  void update(const BoundScene& scene, const DirectionCode& code, const Eigen::Vector3d& view, double length_voxels);
+};
+
 // Early ray termination's opaque base-plane pixels with links from every opaque pixel to the
 // next pixel of its row that may be open (Lacroute & Levoy §4.1, "opaque pixel links"), walked
 // with path halving. Rows of width + 1 links (the last: past the row's end, always open).
@@ -216,10 +227,7 @@ class ShearWarpRenderer {
   const BoundScene* scene_;
   const VoxelLists* lists_;
   ShearWarpOptions options_;
-  ShadingTable shading_;
-  std::vector<ViewWeightTable> view_weights_;  // per style (contour styles only)
-  std::vector<float> opacity_correction_;      // DVR: corrected opacity over [0, 1] for a slice step of
-  double correction_length_ = 0;               // this many voxels
+  kernels::ViewTables tables_;
   std::vector<int> kernel_of_style_;
   Factorization factorization_;
   std::vector<LocalPixel> local_;
