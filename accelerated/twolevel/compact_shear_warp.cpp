@@ -73,33 +73,11 @@ std::size_t CompactShearWarpRenderer::project_run(const Frame& frame, const Comp
   if (first == last) return 0;
   visited += last->first - first->first;  // `last` is a span or the end mark: its first voxel bounds the range
 
-  const ObjectStyle& style = scene_->scene.styles[std::size_t(run.style)];
   const int style_id = run.style;
   const int depth = entry.depth;
   const bool ascending = f.ascending;
-  // The field exists between the outermost voxel centres (the reference integrates over
-  // [0, dims - 1]): the front and back slices stand for half a slice step each, the others for
-  // a whole one (the convention of warp_base_plane, across the slices).
-  const bool end_slice = depth == 0 || depth == int(f.slices.size()) - 1;
-  kernels::RunConstants c;
-  c.style = &style;
-  c.shade_factor = tables_.shading.factor.data();
-  c.shade_highlight = tables_.shading.highlight.data();
-  c.correction = tables_.opacity_correction.data() + (end_slice ? kernels::kCorrectionSteps + 2 : 0);
-  c.view_weight = tables_.view_weights[std::size_t(style_id)].weight.data();
-  c.directions = lists_->code().directions().data();
-  c.depth = &frame.depth;
-  c.material = &scene_->scene.material;
-  c.view = frame.view;
-  c.depth_index = depth;
-  c.terminate = frame.terminate;
-  c.termination = frame.termination;
-  c.object_opacity = float(style.opacity);
-  c.iso = style.iso ? float(*style.iso) : 0.0f;
-  c.step_world = float(end_slice ? 0.5 * frame.step_world : frame.step_world);
-  c.length_voxels = end_slice ? 0.5 * frame.length_voxels : frame.length_voxels;
-  c.lmip_threshold = K == kernels::kLmip ? float(*style.lmip_threshold) : float(style.contour.lmip_threshold);
-  c.depth_cue = style.contour.compositing == ContourCompositing::MipDepthCue;
+  const kernels::RunConstants c =
+      kernels::run_constants<K>(tables_, *scene_, lists_->code(), frame, style_id, depth, int(f.slices.size()));
 
   const bool terminate = frame.terminate;
   const bool skip_runs = terminate && opaque_.linked();

@@ -104,6 +104,38 @@ struct RunConstants {
   bool depth_cue = false;
 };
 
+// The constants of a run of style `style_id` in slice `depth` projected with kernel K, from the
+// view's tables and the frame (any renderer's frame: view, depth, terminate, termination,
+// step_world, length_voxels). The field exists between the outermost voxel centres (the
+// reference integrates over [0, dims - 1]): the front and back slices stand for half a slice
+// step each, the others for a whole one (the convention of warp_base_plane, across the slices).
+template <int K, class Frame>
+RunConstants run_constants(const ViewTables& tables, const BoundScene& scene, const DirectionCode& code, const Frame& frame,
+                           int style_id, int depth, int slices) {
+  const ObjectStyle& style = scene.scene.styles[std::size_t(style_id)];
+  const bool end_slice = depth == 0 || depth == slices - 1;
+  RunConstants c;
+  c.style = &style;
+  c.shade_factor = tables.shading.factor.data();
+  c.shade_highlight = tables.shading.highlight.data();
+  c.correction = tables.opacity_correction.data() + (end_slice ? kCorrectionSteps + 2 : 0);
+  c.view_weight = tables.view_weights[std::size_t(style_id)].weight.data();
+  c.directions = code.directions().data();
+  c.depth = &frame.depth;
+  c.material = &scene.scene.material;
+  c.view = frame.view;
+  c.depth_index = depth;
+  c.terminate = frame.terminate;
+  c.termination = frame.termination;
+  c.object_opacity = float(style.opacity);
+  c.iso = style.iso ? float(*style.iso) : 0.0f;
+  c.step_world = float(end_slice ? 0.5 * frame.step_world : frame.step_world);
+  c.length_voxels = end_slice ? 0.5 * frame.length_voxels : frame.length_voxels;
+  c.lmip_threshold = K == kLmip ? float(*style.lmip_threshold) : float(style.contour.lmip_threshold);
+  c.depth_cue = style.contour.compositing == ContourCompositing::MipDepthCue;
+  return c;
+}
+
 // The state and per-mode math of one voxel (value, normal code, classification `sample` as
 // VoxelLists::classify writes it) at (column, row) of the run's slice, added to the local
 // representative `s`. Returns whether the pixel became opaque (DVR with early termination).
