@@ -10,16 +10,6 @@
 namespace fcv::shearwarp {
 
 // What one frame's projection needs besides the buffers.
-struct CompactShearWarpRenderer::Frame {
-  const Factorization* f = nullptr;
-  Eigen::Vector3d view{0, 0, 1};
-  double length_voxels = 1;  // DVR opacity correction: voxels (smallest spacing) per slice step
-  double step_world = 1;     // x-ray: world length per slice step
-  VoxelDepth depth;          // MIP with depth cueing
-  bool terminate = false;
-  float termination = 2;
-};
-
 CompactShearWarpRenderer::CompactShearWarpRenderer(const BoundScene& scene, const CompactLists& lists,
                                                    ShearWarpOptions options)
     : scene_(&scene), lists_(&lists), options_(options) {
@@ -203,18 +193,7 @@ void CompactShearWarpRenderer::project_band(const Frame& frame, int row_begin, i
           processed += coded ? project_run<K, false, true>(frame, entry, run, row_begin, row_end, visited, pending)
                              : project_run<K, false, false>(frame, entry, run, row_begin, row_end, visited, pending);
       };
-      switch (kernel_of_style_[std::size_t(run.style)]) {
-        case kernels::kHidden: go(std::integral_constant<int, kernels::kHidden>{}); break;
-        case kernels::kDvr: go(std::integral_constant<int, kernels::kDvr>{}); break;
-        case kernels::kMip: go(std::integral_constant<int, kernels::kMip>{}); break;
-        case kernels::kLmip: go(std::integral_constant<int, kernels::kLmip>{}); break;
-        case kernels::kSurface: go(std::integral_constant<int, kernels::kSurface>{}); break;
-        case kernels::kXray: go(std::integral_constant<int, kernels::kXray>{}); break;
-        case kernels::kContourMip: go(std::integral_constant<int, kernels::kContourMip>{}); break;
-        case kernels::kContourLmip: go(std::integral_constant<int, kernels::kContourLmip>{}); break;
-        case kernels::kContourBlend: go(std::integral_constant<int, kernels::kContourBlend>{}); break;
-        case kernels::kVoxelColours: go(std::integral_constant<int, kernels::kVoxelColours>{}); break;
-      }
+      kernels::dispatch(kernel_of_style_[std::size_t(run.style)], go);
     }
   }
   // The final pass: every pixel's last representative into the global buffer.
@@ -227,16 +206,7 @@ Image CompactShearWarpRenderer::render(const Camera& camera, int threads, std::m
   factorization_ = factorize(camera, b.grid());
   const Factorization& f = factorization_;
 
-  Frame frame;
-  frame.f = &f;
-  frame.view = camera.view_dir();
-  frame.step_world = f.step_world;
-  frame.length_voxels = f.step_world / b.voxel_length;
-  frame.terminate = options_.termination_opacity <= 1 && b.scene.global == GlobalMode::Dvr;
-  frame.termination = float(options_.termination_opacity);
-
-  tables_.update(b, lists_->code(), frame.view, frame.length_voxels);
-  frame.depth = voxel_depth(f, b.grid(), frame.view, b.summary.bounding_radius);
+  const Frame frame = kernels::begin_frame(f, camera, b, lists_->code(), options_.termination_opacity, tables_);
 
   const std::size_t pixels = std::size_t(f.width) * std::size_t(f.height);
   local_.assign(pixels, LocalPixel{});

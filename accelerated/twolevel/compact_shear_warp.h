@@ -61,7 +61,7 @@ class CompactShearWarpRenderer {
     float rgba[4] = {0, 0, 0, 0};
     float best = -1;     // global MIP: intensity of the representative kept
   };
-  struct Frame;
+  using Frame = kernels::Frame;
   struct PendingVoxel {  // a voxel of a run found on an open pixel
     std::uint32_t at, pixel;
     int column, row;

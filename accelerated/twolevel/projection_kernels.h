@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 namespace fcv::shearwarp::kernels {
@@ -103,6 +104,24 @@ struct RunConstants {
   float lmip_threshold = 0;
   bool depth_cue = false;
 };
+
+// Calls go(std::integral_constant<int, K>{}) for the kernel K = `kernel`: the one place a style's
+// kernel, chosen at run time, becomes the template argument of a projection loop.
+template <class Go>
+void dispatch(int kernel, Go&& go) {
+  switch (kernel) {
+    case kHidden: go(std::integral_constant<int, kHidden>{}); break;
+    case kDvr: go(std::integral_constant<int, kDvr>{}); break;
+    case kMip: go(std::integral_constant<int, kMip>{}); break;
+    case kLmip: go(std::integral_constant<int, kLmip>{}); break;
+    case kSurface: go(std::integral_constant<int, kSurface>{}); break;
+    case kXray: go(std::integral_constant<int, kXray>{}); break;
+    case kContourMip: go(std::integral_constant<int, kContourMip>{}); break;
+    case kContourLmip: go(std::integral_constant<int, kContourLmip>{}); break;
+    case kContourBlend: go(std::integral_constant<int, kContourBlend>{}); break;
+    case kVoxelColours: go(std::integral_constant<int, kVoxelColours>{}); break;
+  }
+}
 
 // The constants of a run of style `style_id` in slice `depth` projected with kernel K, from the
 // view's tables and the frame (any renderer's frame: view, depth, terminate, termination,

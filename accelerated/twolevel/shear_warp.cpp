@@ -136,16 +136,6 @@ VoxelDepth voxel_depth(const Factorization& f, const Grid& grid, const Eigen::Ve
 // ---- the renderer -------------------------------------------------------------------------
 
 // What one frame's projection needs besides the buffers.
-struct ShearWarpRenderer::Frame {
-  const Factorization* f = nullptr;
-  Eigen::Vector3d view{0, 0, 1};
-  double length_voxels = 1;   // DVR opacity correction: voxels (smallest spacing) per slice step
-  double step_world = 1;      // x-ray: world length per slice step
-  VoxelDepth depth;           // MIP with depth cueing
-  bool terminate = false;
-  float termination = 2;
-};
-
 namespace kernels {
 void ViewTables::update(const BoundScene& scene, const DirectionCode& code, const Eigen::Vector3d& view, double length_voxels) {
   const TwoLevelScene& s = scene.scene;
@@ -157,6 +147,20 @@ void ViewTables::update(const BoundScene& scene, const DirectionCode& code, cons
     correction_length = length_voxels;
     opacity_correction = opacity_correction_tables(length_voxels, view, s.material);
   }
+}
+
+Frame begin_frame(const Factorization& f, const Camera& camera, const BoundScene& scene, const DirectionCode& code,
+                  double termination_opacity, ViewTables& tables) {
+  Frame frame;
+  frame.f = &f;
+  frame.view = camera.view_dir();
+  frame.step_world = f.step_world;
+  frame.length_voxels = f.step_world / scene.voxel_length;
+  frame.terminate = termination_opacity <= 1 && scene.scene.global == GlobalMode::Dvr;
+  frame.termination = float(termination_opacity);
+  tables.update(scene, code, frame.view, frame.length_voxels);
+  frame.depth = voxel_depth(f, scene.grid(), frame.view, scene.summary.bounding_radius);
+  return frame;
 }
 }  // namespace kernels
 
@@ -256,11 +260,6 @@ std::size_t ShearWarpRenderer::project_run(const Frame& frame, const RenderListE
   return processed;
 }
 
-namespace {
-template <int K>
-using KernelTag = std::integral_constant<int, K>;
-}
-
 void ShearWarpRenderer::project_band(const Frame& frame, int row_begin, int row_end, std::size_t& processed,
                                      std::size_t& visited) {
   const Factorization& f = *frame.f;
@@ -273,18 +272,7 @@ void ShearWarpRenderer::project_band(const Frame& frame, int row_begin, int row_
         processed += f.perspective ? project_run<decltype(tag), true>(frame, entry, run, row_begin, row_end, visited)
                                    : project_run<decltype(tag), false>(frame, entry, run, row_begin, row_end, visited);
       };
-      switch (kernel_of_style_[std::size_t(run.style)]) {
-        case kernels::kHidden: go(KernelTag<kernels::kHidden>{}); break;
-        case kernels::kDvr: go(KernelTag<kernels::kDvr>{}); break;
-        case kernels::kMip: go(KernelTag<kernels::kMip>{}); break;
-        case kernels::kLmip: go(KernelTag<kernels::kLmip>{}); break;
-        case kernels::kSurface: go(KernelTag<kernels::kSurface>{}); break;
-        case kernels::kXray: go(KernelTag<kernels::kXray>{}); break;
-        case kernels::kContourMip: go(KernelTag<kernels::kContourMip>{}); break;
-        case kernels::kContourLmip: go(KernelTag<kernels::kContourLmip>{}); break;
-        case kernels::kContourBlend: go(KernelTag<kernels::kContourBlend>{}); break;
-        case kernels::kVoxelColours: go(KernelTag<kernels::kVoxelColours>{}); break;
-      }
+      kernels::dispatch(kernel_of_style_[std::size_t(run.style)], go);
     }
   }
   // The final pass: every pixel's last representative into the global buffer.
@@ -297,16 +285,7 @@ Image ShearWarpRenderer::render(const Camera& camera, int threads, std::map<std:
   factorization_ = factorize(camera, b.grid());
   const Factorization& f = factorization_;
 
-  Frame frame;
-  frame.f = &f;
-  frame.view = camera.view_dir();
-  frame.step_world = f.step_world;
-  frame.length_voxels = f.step_world / b.voxel_length;
-  frame.terminate = options_.termination_opacity <= 1 && b.scene.global == GlobalMode::Dvr;
-  frame.termination = float(options_.termination_opacity);
-
-  tables_.update(b, lists_->code(), frame.view, frame.length_voxels);
-  frame.depth = voxel_depth(f, b.grid(), frame.view, b.summary.bounding_radius);
+  const Frame frame = kernels::begin_frame(f, camera, b, lists_->code(), options_.termination_opacity, tables_);
 
   const std::size_t pixels = std::size_t(f.width) * std::size_t(f.height);
   local_.assign(pixels, LocalPixel{});

@@ -130,6 +130,21 @@ struct ViewTables {
   void update(const BoundScene& scene, const DirectionCode& code, const Eigen::Vector3d& view, double length_voxels);
 };
 
+// One frame's view, what every run of the projection reads besides the tables.
+struct Frame {
+  const Factorization* f = nullptr;
+  Eigen::Vector3d view{0, 0, 1};
+  double length_voxels = 1;  // DVR opacity correction: voxels (smallest spacing) per slice step
+  double step_world = 1;     // x-ray: world length per slice step
+  VoxelDepth depth;          // MIP with depth cueing
+  bool terminate = false;
+  float termination = 2;
+};
+// The frame of view `f` (factored from `camera`), with `tables` brought up to date for it: early
+// ray termination at `termination_opacity` (above 1: never) in global DVR only.
+Frame begin_frame(const Factorization& f, const Camera& camera, const BoundScene& scene, const DirectionCode& code,
+                  double termination_opacity, ViewTables& tables);
+
 // Early ray termination's opaque base-plane pixels with links from every opaque pixel to the
 // next pixel of its row that may be open (Lacroute & Levoy §4.1, "opaque pixel links"), walked
 // with path halving. Rows of width + 1 links (the last: past the row's end, always open).
@@ -214,7 +229,7 @@ class ShearWarpRenderer {
     float best = -1;      // global MIP: intensity of the representative kept
   };
   struct Band;
-  struct Frame;
+  using Frame = kernels::Frame;
 
   void project_band(const Frame& frame, int row_begin, int row_end, std::size_t& processed, std::size_t& visited);
   template <class Kernel, bool Perspective>
